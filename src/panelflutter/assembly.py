@@ -1,0 +1,162 @@
+"""Global matrices of the wide-beam panel and its boundary conditions.
+
+Global DOFs are ``(w_0, theta_0, w_1, theta_1, ..., w_N, theta_N)`` at the N + 1 joints;
+boundary conditions remove constrained DOFs, so every matrix of a :class:`PanelSystem` acts
+on the free DOFs only.  The equation of motion is Eq. (3) of the paper without control,
+
+    M Q'' + (K - R_x G D / a^2 + lambda (D / a^3) Ka) Q = 0,
+
+in which ``aero_scale = D / a^3`` and ``load_scale = D / a^2``.  With the defaults (``length``,
+``bending_rigidity`` and ``mass_per_area`` all 1) the system is nondimensional: x / a, w / a,
+Omega^2 = omega^2 a^4 rho h / D.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from panelflutter.elements import (
+    beam_element_aerodynamic,
+    beam_element_geometric,
+    beam_element_mass,
+    beam_element_stiffness,
+)
+from panelflutter.model import BoundaryConditions, Panel
+
+_CONSTRAINED = {"s": (0,), "c": (0, 1), "f": ()}
+
+
+@dataclass(frozen=True, eq=False)
+class PanelSystem:
+    """Assembled second-order system on the free DOFs.
+
+    Attributes
+    ----------
+    mass, stiffness : symmetric M and K.
+    aero : piston-theory matrix Ka (nonsymmetric), multiplied by ``lambda * aero_scale``.
+    geometric : in-plane load matrix G (symmetric), multiplied by ``R_x * load_scale``.
+    free_dofs : indices of the free DOFs in the global numbering.
+    n_elements : number of elements N.
+    bc : the boundary conditions.
+    length, bending_rigidity, mass_per_area : a, D, rho h of the assembly (1 when nondimensional).
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    aero: np.ndarray
+    geometric: np.ndarray
+    free_dofs: np.ndarray
+    n_elements: int
+    bc: BoundaryConditions
+    length: float = 1.0
+    bending_rigidity: float = 1.0
+    mass_per_area: float = 1.0
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of free DOFs."""
+        return len(self.free_dofs)
+
+    @property
+    def aero_scale(self) -> float:
+        """D / a^3: the factor between lambda Ka and the aerodynamic stiffness (Eq. (6))."""
+        return self.bending_rigidity / self.length**3
+
+    @property
+    def load_scale(self) -> float:
+        """D / a^2: the factor between R_x G and the in-plane load stiffness."""
+        return self.bending_rigidity / self.length**2
+
+    @property
+    def frequency_scale(self) -> float:
+        """D / (rho h a^4): omega^2 = Omega^2 * frequency_scale."""
+        return self.bending_rigidity / (self.mass_per_area * self.length**4)
+
+    @property
+    def rotation_dofs(self) -> np.ndarray:
+        """Positions (in the free-DOF numbering) of the rotation DOFs theta."""
+        return np.flatnonzero(self.free_dofs % 2 == 1)
+
+    def aeroelastic_stiffness(self, lam: float, inplane: float = 0.0) -> np.ndarray:
+        """K - R_x (D / a^2) G + lambda (D / a^3) Ka."""
+        k = self.stiffness + lam * self.aero_scale * self.aero
+        if inplane:
+            k = k - inplane * self.load_scale * self.geometric
+        return k
+
+    def joint_dof(self, joint: int, rotation: bool) -> int | None:
+        """Free-DOF position of joint ``joint``'s w (or theta), or None if constrained."""
+        hits = np.flatnonzero(self.free_dofs == 2 * joint + int(rotation))
+        return int(hits[0]) if hits.size else None
+
+    def full_vector(self, v: np.ndarray) -> np.ndarray:
+        """Expand free-DOF vectors (last axis) to all ``2 (N + 1)`` global DOFs, zeros elsewhere."""
+        v = np.asarray(v)
+        out = np.zeros(v.shape[:-1] + (2 * (self.n_elements + 1),), dtype=v.dtype)
+        out[..., self.free_dofs] = v
+        return out
+
+    def node_positions(self) -> np.ndarray:
+        """Joint coordinates x_i = i a / N."""
+        return np.linspace(0.0, self.length, self.n_elements + 1)
+
+
+def assemble(
+    n_elements: int,
+    bc: BoundaryConditions | str = "ss",
+    *,
+    length: float = 1.0,
+    bending_rigidity: float = 1.0,
+    mass_per_area: float = 1.0,
+) -> PanelSystem:
+    """Assemble N equal cubic Hermite elements and apply the boundary conditions.
+
+    Parameters
+    ----------
+    n_elements : number of elements N >= 1.
+    bc : boundary conditions or their two-letter code (leading edge first).
+    length, bending_rigidity, mass_per_area : a [m], D [N m] and rho h [kg/m^2]; the defaults
+        give the nondimensional system.
+
+    Examples
+    --------
+    >>> assemble(4, "ss").n_dofs
+    8
+    """
+    integer = isinstance(n_elements, int | np.integer) and not isinstance(n_elements, bool)
+    if not integer or n_elements < 1:
+        raise ValueError(f"n_elements = {n_elements!r}: expected an integer >= 1")
+    bcs = bc if isinstance(bc, BoundaryConditions) else BoundaryConditions.parse(bc)
+    n = int(n_elements)
+    le = length / n
+    ke = beam_element_stiffness(le, bending_rigidity)
+    me = beam_element_mass(le, mass_per_area)
+    ae = beam_element_aerodynamic(le)
+    ge = beam_element_geometric(le)
+    ndof = 2 * (n + 1)
+    mats = [np.zeros((ndof, ndof)) for _ in range(4)]
+    for e in range(n):
+        idx = np.arange(2 * e, 2 * e + 4)
+        for glob, loc in zip(mats, (me, ke, ae, ge), strict=True):
+            glob[np.ix_(idx, idx)] += loc
+    fixed = [d for d in _CONSTRAINED[bcs.leading]] + [2 * n + d for d in _CONSTRAINED[bcs.trailing]]
+    free = np.setdiff1d(np.arange(ndof), fixed)
+    if free.size < 2:
+        raise ValueError(
+            f"n_elements = {n}: a {bcs.code} panel needs more elements to have two free DOFs"
+        )
+    m, k, a, g = (x[np.ix_(free, free)] for x in mats)
+    return PanelSystem(m, k, a, g, free, n, bcs, length, bending_rigidity, mass_per_area)
+
+
+def assemble_panel(panel: Panel, n_elements: int) -> PanelSystem:
+    """Assemble the dimensional system (SI DOFs: w in m, theta in rad) of a physical panel."""
+    return assemble(
+        n_elements,
+        panel.bc,
+        length=panel.length,
+        bending_rigidity=panel.bending_rigidity,
+        mass_per_area=panel.mass_per_area,
+    )

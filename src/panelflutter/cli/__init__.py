@@ -1,0 +1,54 @@
+"""Command-line interface: thin wrappers that parse, call the library and print.
+
+Every command takes ``--json`` and then prints exactly one JSON object on stdout.  Bad input
+ends with exit code 2 and one line on stderr (``panelflutter: error: ...``), never a traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from panelflutter import __version__
+from panelflutter.cli.core import boundary, sweep_command
+from panelflutter.flutter import NoInstabilityError
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="panelflutter")
+def cli() -> None:
+    """Supersonic panel flutter: boundaries, eigenvector orientation and piezoelectric control."""
+
+
+cli.add_command(boundary)
+cli.add_command(sweep_command)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``panelflutter`` console script; returns the exit code."""
+    try:
+        cli.main(args=argv, prog_name="panelflutter", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code)
+    except click.exceptions.Abort:
+        click.echo("panelflutter: aborted", err=True)
+        return 1
+    except click.ClickException as exc:
+        click.echo(f"panelflutter: error: {_one_line(exc.format_message())}", err=True)
+        return 2
+    except NoInstabilityError as exc:
+        click.echo(f"panelflutter: {_one_line(str(exc))}", err=True)
+        return 1
+    except (ValueError, OSError) as exc:
+        click.echo(f"panelflutter: error: {_one_line(str(exc))}", err=True)
+        return 2
+    return 0
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,120 @@
+"""``panelflutter boundary`` and ``panelflutter sweep``."""
+
+from __future__ import annotations
+
+import csv
+
+import click
+import numpy as np
+
+from panelflutter.assembly import assemble
+from panelflutter.cli.options import (
+    FiniteFloat,
+    bc_option,
+    echo_json,
+    elements_option,
+    inplane_option,
+    json_option,
+)
+from panelflutter.eigen import INNER_PRODUCTS, pencil, sweep
+from panelflutter.flutter import damped_flutter_boundary, flutter_boundary
+from panelflutter.io import write_atomic
+
+
+@click.command()
+@elements_option()
+@bc_option
+@inplane_option
+@click.option("--lambda-max", type=FiniteFloat(0.0, strict=True), default=5000.0,
+              show_default=True, help="Search limit for the instability.")
+@click.option("--damping", type=FiniteFloat(0.0), default=None,
+              help="Also report the boundary with the aerodynamic damping g_a of Eq. (5).")
+@json_option
+def boundary(
+    elements: int, bc: str, inplane: float, lambda_max: float, damping: float | None,
+    as_json: bool,
+) -> None:
+    """The flutter (or divergence) boundary by coalescence and by eigenvector orientation."""
+    p = pencil(assemble(elements, bc), inplane=inplane)
+    b = flutter_boundary(p, lambda_max=lambda_max)
+    damped = None if damping is None else damped_flutter_boundary(p, damping, lambda_max=lambda_max)
+    out = {
+        "lambda_cr": b.lambda_cr,
+        "omega_cr": b.omega_cr,
+        "mode_pair": list(b.mode_pair),
+        "kind": b.kind,
+        "lambda_orientation": b.lambda_orientation,
+        "elements": elements,
+        "bc": bc,
+        "inplane": inplane,
+        "solves": b.solves,
+    }
+    if damping is not None:
+        out |= {"damping": damping, "lambda_cr_damped": damped}
+    if as_json:
+        echo_json(out)
+        return
+    click.echo(f"{b.kind} at lambda_cr = {b.lambda_cr:.10g} (Omega_cr = {b.omega_cr:.6g}, "
+               f"modes {b.mode_pair[0]} and {b.mode_pair[1]})")
+    if b.lambda_orientation is not None:
+        click.echo(f"eigenvector orientation: angle -> 0 at lambda = {b.lambda_orientation:.10g}")
+    if damped is not None:
+        click.echo(f"with aerodynamic damping g_a = {damping:g}: lambda_cr = {damped:.10g}")
+
+
+@click.command("sweep")
+@elements_option()
+@bc_option
+@inplane_option
+@click.option("--lambda-max", type=FiniteFloat(0.0, strict=True), required=True,
+              help="Largest lambda of the sweep.")
+@click.option("--points", type=click.IntRange(min=2), default=201, show_default=True,
+              help="Number of equally spaced lambda values from 0.")
+@click.option("--modes", type=click.IntRange(min=1), default=4, show_default=True,
+              help="Number of lowest tracked modes reported.")
+@click.option("--inner-product", type=click.Choice(INNER_PRODUCTS), default="euclidean",
+              show_default=True, help="Scalar product of the angle (Eqs. (7)-(8)).")
+@click.option("--out", "out_csv", type=click.Path(dir_okay=False), help="Write a CSV file.")
+@click.option("--png", "png_prefix", type=click.Path(dir_okay=False),
+              help="Write Fig. 3 as PREFIX-eigenvalues.png and PREFIX-angle.png.")
+@json_option
+def sweep_command(
+    elements: int, bc: str, inplane: float, lambda_max: float, points: int, modes: int,
+    inner_product: str, out_csv: str | None, png_prefix: str | None, as_json: bool,
+) -> None:
+    """Tracked eigenvalues Omega^2 and the angle between modes 1 and 2 along lambda."""
+    system = assemble(elements, bc)
+    lam = np.linspace(0.0, lambda_max, points)
+    sw = sweep(pencil(system, inplane=inplane), lam, inner_product=inner_product)
+    m = min(modes, system.n_dofs)
+    if out_csv:
+        def write(fh):  # type: ignore[no-untyped-def]
+            w = csv.writer(fh, lineterminator="\n")
+            w.writerow(["lambda", *[f"omega2_{j + 1}_{p}" for j in range(m) for p in ("re", "im")],
+                        f"angle_deg_{inner_product}"])
+            for k, x in enumerate(lam):
+                row = [repr(float(x))]
+                for j in range(m):
+                    row += [repr(float(sw.omega2[k, j].real)), repr(float(sw.omega2[k, j].imag))]
+                w.writerow([*row, repr(float(sw.angle_deg[k]))])
+        write_atomic(out_csv, write)
+    if png_prefix:
+        from panelflutter.report.figures import angle_figure, eigenvalue_figure, save
+
+        save(eigenvalue_figure(sw), f"{png_prefix}-eigenvalues.png")
+        save(angle_figure([(f"N = {elements}, {bc}", sw)]), f"{png_prefix}-angle.png")
+    if as_json:
+        echo_json({
+            "lambda": lam,
+            "omega2_real": sw.omega2[:, :m].real,
+            "omega2_imag": sw.omega2[:, :m].imag,
+            "angle_deg": sw.angle_deg,
+            "inner_product": inner_product,
+            "elements": elements,
+            "bc": bc,
+        })
+    elif not out_csv and not png_prefix:
+        click.echo(f"{'lambda':>10} {'Omega2_1':>14} {'Omega2_2':>14} {'angle_deg':>10}")
+        for k, x in enumerate(lam):
+            w1, w2 = sw.omega2[k, 0], sw.omega2[k, 1]
+            click.echo(f"{x:10.4g} {w1.real:14.6g} {w2.real:14.6g} {sw.angle_deg[k]:10.4f}")

@@ -1,0 +1,74 @@
+"""Options shared by several commands, and JSON printing."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import click
+import numpy as np
+
+
+class FiniteFloat(click.ParamType):
+    """A float that must be finite and, optionally, >= a minimum or > a strict minimum."""
+
+    name = "number"
+
+    def __init__(self, minimum: float | None = None, strict: bool = False) -> None:
+        self.minimum = minimum
+        self.strict = strict
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> float:
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(x):
+            self.fail(f"{value!r}: expected a finite number", param, ctx)
+        if self.minimum is not None and (x <= self.minimum if self.strict else x < self.minimum):
+            rel = ">" if self.strict else ">="
+            self.fail(f"{value!r}: expected a number {rel} {self.minimum:g}", param, ctx)
+        return x
+
+
+def elements_option(default: int | None = None) -> Any:
+    """``--elements N``: number of finite elements (integer >= 1)."""
+    return click.option(
+        "--elements", "-n", type=click.IntRange(min=1), default=default, required=default is None,
+        help="Number of wide-beam elements N (>= 1).",
+    )
+
+
+bc_option = click.option(
+    "--bc", default="ss", show_default=True,
+    help="End conditions, leading edge first: ss, cc, cs, sc, cf, fc (s = simply supported, "
+    "c = clamped, f = free).",
+)
+inplane_option = click.option(
+    "--inplane", type=FiniteFloat(), default=0.0, show_default=True,
+    help="In-plane load R_x = N_x a^2 / D, compression positive.",
+)
+json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+
+
+def to_jsonable(x: Any) -> Any:
+    """Convert numpy scalars and arrays (recursively) to plain JSON values."""
+    if isinstance(x, dict):
+        return {k: to_jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [to_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return to_jsonable(x.tolist())
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def echo_json(data: dict[str, Any]) -> None:
+    """Print exactly one JSON object on stdout."""
+    click.echo(json.dumps(to_jsonable(data), sort_keys=False))

@@ -1,0 +1,264 @@
+"""Generalised nonsymmetric eigen-analysis, batched sweeps and mode tracking.
+
+The aeroelastic eigenproblem (Eq. (3) without damping, harmonic motion) is
+
+    (K0 + lambda Ka) phi = Omega^2 M phi,
+
+with ``K0`` the structural stiffness (plus in-plane load and control stiffness Delta K) and
+``Ka`` the scaled piston-theory matrix.  With the Cholesky factor M = L L^T it is reduced once to
+the standard problem (L^-1 K0 L^-T + lambda L^-1 Ka L^-T) y = Omega^2 y, phi = L^-T y, so a
+sweep is one batched ``numpy.linalg.eig`` over a stack of matrices.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import linear_sum_assignment
+
+from panelflutter.assembly import PanelSystem
+
+INNER_PRODUCTS = ("euclidean", "mass")
+
+
+@dataclass(frozen=True, eq=False)
+class Pencil:
+    """The matrix pencil (K0 + lambda Ka, M), nondimensionalised so eigenvalues are Omega^2.
+
+    Build it with :func:`pencil`.  ``base`` and ``aero`` are already divided by the frequency
+    scale, so the eigenvalues of (base + lambda aero, mass) are Omega^2 directly.
+    """
+
+    mass: np.ndarray
+    base: np.ndarray
+    aero: np.ndarray
+    chol: np.ndarray
+    base_std: np.ndarray
+    aero_std: np.ndarray
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of DOFs."""
+        return self.mass.shape[0]
+
+    def standard(self, lambdas: np.ndarray) -> np.ndarray:
+        """Stack of standard-form matrices L^-1 (K0 + lambda Ka) L^-T, shape (P, n, n)."""
+        lam = np.asarray(lambdas, dtype=float)
+        return self.base_std[None] + lam[:, None, None] * self.aero_std[None]
+
+    def to_physical(self, y: np.ndarray) -> np.ndarray:
+        """Map standard-form eigenvectors (columns, any leading batch axes) to phi = L^-T y."""
+        lt = self.chol.T
+        return np.linalg.solve(np.broadcast_to(lt, y.shape[:-2] + lt.shape), y)
+
+
+def pencil(
+    system: PanelSystem,
+    *,
+    inplane: float = 0.0,
+    stiffness_change: np.ndarray | None = None,
+) -> Pencil:
+    """The pencil of ``system`` with in-plane load R_x and an optional control stiffness Delta K.
+
+    Parameters
+    ----------
+    system : the assembled panel.
+    inplane : R_x = N_x a^2 / D, compression positive.
+    stiffness_change : Delta K on the free DOFs, in the units of ``system.stiffness``
+        (Eq. (14); see :mod:`panelflutter.control` for its sign).
+    """
+    if not np.isfinite(inplane):
+        raise ValueError(f"inplane = {inplane!r}: expected a finite number")
+    k0 = system.aeroelastic_stiffness(0.0, inplane)
+    if stiffness_change is not None:
+        dk = np.asarray(stiffness_change, dtype=float)
+        if dk.shape != k0.shape or not np.all(np.isfinite(dk)):
+            raise ValueError(
+                f"stiffness_change: expected a finite {k0.shape} array, got shape {dk.shape}"
+            )
+        k0 = k0 + dk
+    s = system.frequency_scale
+    mass = system.mass
+    base = k0 / s
+    aero = system.aero_scale * system.aero / s
+    chol = np.linalg.cholesky(mass)
+    base_std = _congruence(chol, base)
+    aero_std = _congruence(chol, aero)
+    return Pencil(mass, base, aero, chol, base_std, aero_std)
+
+
+def _congruence(chol: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """L^-1 A L^-T."""
+    x = sla.solve_triangular(chol, a, lower=True)
+    return sla.solve_triangular(chol, x.T, lower=True).T
+
+
+@dataclass(frozen=True, eq=False)
+class EigenSolution:
+    """Eigenvalues Omega^2 (ascending real part) and unit-norm eigenvectors (columns)."""
+
+    omega2: np.ndarray
+    vectors: np.ndarray
+
+
+def _normalise(phi: np.ndarray) -> np.ndarray:
+    """Unit Euclidean norm, largest-modulus component real and positive (columns)."""
+    phi = phi / np.linalg.norm(phi, axis=-2, keepdims=True)
+    idx = np.argmax(np.abs(phi), axis=-2)
+    pivot = np.take_along_axis(phi, idx[..., None, :], axis=-2)
+    return phi * (np.abs(pivot) / pivot)
+
+
+def solve_batch(p: Pencil, lambdas: Sequence[float] | np.ndarray) -> EigenSolution:
+    """Eigen-solve at every lambda at once; each solution sorted by ascending real part.
+
+    Returns ``omega2`` of shape (P, n) and ``vectors`` of shape (P, n, n) (mode j is
+    ``vectors[k, :, j]``).
+    """
+    lam = np.atleast_1d(np.asarray(lambdas, dtype=float))
+    if not np.all(np.isfinite(lam)):
+        raise ValueError(f"lambda = {lam.tolist()!r}: expected finite values")
+    w, y = np.linalg.eig(p.standard(lam))
+    order = np.lexsort((w.imag, w.real), axis=-1)
+    w = np.take_along_axis(w, order, axis=-1).astype(complex)
+    y = np.take_along_axis(y.astype(complex), order[:, None, :], axis=-1)
+    return EigenSolution(w, _normalise(p.to_physical(y)))
+
+
+def eigenvalues(p: Pencil, lam: float) -> np.ndarray:
+    """Omega^2 at one lambda, ascending real part, without eigenvectors (cheaper)."""
+    if not np.isfinite(lam):
+        raise ValueError(f"lambda = {lam!r}: expected a finite value")
+    w = np.linalg.eigvals(p.base_std + lam * p.aero_std).astype(complex)
+    return w[np.lexsort((w.imag, w.real))]
+
+
+def solve(p: Pencil, lam: float) -> EigenSolution:
+    """Eigen-solve at one lambda: ``omega2`` (n,) and ``vectors`` (n, n)."""
+    s = solve_batch(p, [lam])
+    return EigenSolution(s.omega2[0], s.vectors[0])
+
+
+def angle_between(
+    v1: np.ndarray, v2: np.ndarray, mass: np.ndarray | None = None
+) -> np.ndarray:
+    """Angle between eigenvectors (last axis), Eqs. (7) and (8), folded to [0, 90] degrees.
+
+    For complex vectors the first is conjugated before the scalar product (Eq. (8)); the
+    modulus of the cosine folds the angle to [0, 90] degrees since an eigenvector's sign (or
+    phase) is arbitrary.  With ``mass`` the scalar product is v1^H M v2 (mass-weighted).
+
+    Examples
+    --------
+    >>> round(float(angle_between(np.array([1.0, 0.0]), np.array([-1.0, 1.0]))), 12)
+    45.0
+    """
+    v1 = np.asarray(v1)
+    v2 = np.asarray(v2)
+    if mass is None:
+        dot = np.sum(np.conj(v1) * v2, axis=-1)
+        n1 = np.linalg.norm(v1, axis=-1)
+        n2 = np.linalg.norm(v2, axis=-1)
+    else:
+        dot = np.einsum("...i,ij,...j->...", np.conj(v1), mass, v2)
+        n1 = np.sqrt(np.abs(np.einsum("...i,ij,...j->...", np.conj(v1), mass, v1)))
+        n2 = np.sqrt(np.abs(np.einsum("...i,ij,...j->...", np.conj(v2), mass, v2)))
+    c = np.clip(np.abs(dot) / (n1 * n2), 0.0, 1.0)
+    return np.degrees(np.arccos(c))
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    """Tracked eigen-solutions along lambda.
+
+    Attributes
+    ----------
+    lambdas : (P,) nondimensional pressures.
+    omega2 : (P, n) tracked Omega^2; column j is mode j + 1 followed by continuity.
+    vectors : (P, n, n) tracked unit eigenvectors; ``vectors[k, :, j]`` is mode j + 1.
+    angle_deg : (P,) angle between tracked modes 1 and 2 (Eqs. (7)-(8)), degrees.
+    inner_product : ``"euclidean"`` or ``"mass"``, the scalar product of the angle.
+    """
+
+    lambdas: np.ndarray
+    omega2: np.ndarray
+    vectors: np.ndarray
+    angle_deg: np.ndarray
+    inner_product: str
+
+
+def track(sol: EigenSolution) -> EigenSolution:
+    """Reorder a stack of solutions so that each column follows one mode continuously.
+
+    The assignment between consecutive steps minimises, over permutations (Hungarian
+    algorithm), the loss of eigenvector overlap 1 - |phi_prev^H phi_new| plus the distance of
+    the new eigenvalue from its linear extrapolation.  Past a coalescence the complex pair is
+    told apart by its eigenvectors; signs (phases) are aligned with the previous step.
+    """
+    w = sol.omega2.copy()
+    v = sol.vectors.copy()
+    for k in range(1, w.shape[0]):
+        pred = w[k - 1] if k == 1 else 2 * w[k - 1] - w[k - 2]
+        scale = np.abs(w[k - 1]).max() + 1e-300
+        overlap = np.abs(np.einsum("ij,ik->jk", np.conj(v[k - 1]), v[k]))
+        dist = np.abs(pred[:, None] - w[k][None, :]) / scale
+        _, col = linear_sum_assignment((1.0 - overlap) + dist)
+        w[k] = w[k, col]
+        v[k] = v[k][:, col]
+        phase = np.einsum("ij,ij->j", np.conj(v[k - 1]), v[k])
+        v[k] = v[k] * np.where(np.abs(phase) > 0, np.conj(phase) / np.abs(phase), 1.0)
+    return EigenSolution(w, v)
+
+
+def sweep(
+    p: Pencil,
+    lambdas: Sequence[float] | np.ndarray,
+    *,
+    modes: tuple[int, int] = (1, 2),
+    inner_product: str = "euclidean",
+) -> Sweep:
+    """Solve along ``lambdas`` (ascending), track the modes and compute the angle of ``modes``.
+
+    Parameters
+    ----------
+    p : the pencil.
+    lambdas : ascending nondimensional pressures.
+    modes : 1-based mode numbers (at the first lambda) whose angle is reported.
+    inner_product : ``"euclidean"`` (the paper's Eqs. (7)-(8)) or ``"mass"`` (v1^H M v2).
+    """
+    lam = np.asarray(lambdas, dtype=float)
+    if lam.ndim != 1 or lam.size < 1 or np.any(np.diff(lam) <= 0):
+        raise ValueError("lambdas: expected a non-empty strictly ascending 1-D sequence")
+    if inner_product not in INNER_PRODUCTS:
+        raise ValueError(f"inner_product = {inner_product!r}: expected one of {INNER_PRODUCTS}")
+    i, j = modes
+    if not (1 <= i <= p.n_dofs and 1 <= j <= p.n_dofs and i != j):
+        raise ValueError(f"modes = {modes!r}: expected two distinct mode numbers in 1..{p.n_dofs}")
+    sol = track(solve_batch(p, lam))
+    mass = p.mass if inner_product == "mass" else None
+    ang = angle_between(sol.vectors[:, :, i - 1], sol.vectors[:, :, j - 1], mass)
+    return Sweep(lam, sol.omega2, sol.vectors, ang, inner_product)
+
+
+def state_eigenvalues(p: Pencil, lam: float, damping: float) -> np.ndarray:
+    """Eigenvalues s of the damped system M q'' + g_a M q' + (K0 + lambda Ka) q = 0.
+
+    ``damping`` is the nondimensional aerodynamic damping g_a of Eq. (5) (see
+    :func:`panelflutter.aero.damping_parameter`; the damping matrix of piston theory is the
+    consistent mass matrix times g_a).  In the standard form y = L^T q the first-order matrix is
+    [[0, I], [-L^-1 (K0 + lambda Ka) L^-T, -g_a I]]; time is nondimensional, so Re(s) is the
+    growth rate per unit tau = t sqrt(D / (rho h a^4)) and Im(s) the frequency Omega.
+    Returned sorted by descending real part.
+    """
+    if not (np.isfinite(damping) and damping >= 0):
+        raise ValueError(f"damping = {damping!r}: expected a finite number >= 0")
+    n = p.n_dofs
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, n:] = np.eye(n)
+    a[n:, :n] = -p.standard(np.array([lam]))[0]
+    a[n:, n:] = -damping * np.eye(n)
+    s = np.linalg.eigvals(a)
+    return s[np.argsort(-s.real)]

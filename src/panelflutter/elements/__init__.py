@@ -1,0 +1,17 @@
+"""Element matrices: pure functions of one element's length and section properties."""
+
+from panelflutter.elements.beam_hermite import (
+    beam_element_aerodynamic,
+    beam_element_geometric,
+    beam_element_mass,
+    beam_element_stiffness,
+    hermite_shape_functions,
+)
+
+__all__ = [
+    "beam_element_aerodynamic",
+    "beam_element_geometric",
+    "beam_element_mass",
+    "beam_element_stiffness",
+    "hermite_shape_functions",
+]

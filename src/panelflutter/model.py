@@ -1,0 +1,136 @@
+"""Model inputs: frozen dataclasses in SI units.
+
+The data flow of the package starts here: a :class:`Panel` (material, geometry, boundary
+conditions) and, for dimensional results, a :class:`Flow`.  Every field is SI (m, kg, s, Pa).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+_END_CONDITIONS = {"s": "simply supported", "c": "clamped", "f": "free"}
+_STABLE_BCS = ("ss", "cc", "cs", "sc", "cf", "fc")
+
+
+def _require_positive(name: str, value: float) -> None:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r}: expected a positive finite number")
+
+
+@dataclass(frozen=True)
+class BoundaryConditions:
+    """End conditions of the panel, leading edge first (the flow runs from x = 0 to x = a).
+
+    Each end is ``"s"`` (simply supported: w = 0), ``"c"`` (clamped: w = w' = 0) or ``"f"``
+    (free).  The pair is written as a two-letter code, e.g. ``"ss"`` or ``"cf"`` (clamped leading
+    edge, free trailing edge).
+
+    Examples
+    --------
+    >>> BoundaryConditions.parse("cs").leading
+    'c'
+    """
+
+    leading: str
+    trailing: str
+
+    def __post_init__(self) -> None:
+        code = self.leading + self.trailing
+        if code not in _STABLE_BCS:
+            raise ValueError(
+                f"bc = {code!r}: expected one of {', '.join(_STABLE_BCS)} "
+                "(s = simply supported, c = clamped, f = free; "
+                "a free end needs a clamp at the other)"
+            )
+
+    @classmethod
+    def parse(cls, code: str) -> BoundaryConditions:
+        """Build from a two-letter code such as ``"ss"``."""
+        if not isinstance(code, str) or len(code) != 2:
+            raise ValueError(f"bc = {code!r}: expected a two-letter code such as 'ss' or 'cf'")
+        return cls(code[0].lower(), code[1].lower())
+
+    @property
+    def code(self) -> str:
+        """The two-letter code, e.g. ``"ss"``."""
+        return self.leading + self.trailing
+
+
+@dataclass(frozen=True)
+class Material:
+    """Isotropic linear-elastic material.
+
+    Parameters
+    ----------
+    youngs_modulus : Young's modulus E [Pa].
+    poisson_ratio : Poisson's ratio nu, in (-1, 0.5).
+    density : mass density rho [kg/m^3].
+    """
+
+    youngs_modulus: float
+    poisson_ratio: float
+    density: float
+
+    def __post_init__(self) -> None:
+        _require_positive("youngs_modulus", self.youngs_modulus)
+        _require_positive("density", self.density)
+        nu = self.poisson_ratio
+        if not (isinstance(nu, int | float) and math.isfinite(nu) and -1.0 < nu < 0.5):
+            raise ValueError(f"poisson_ratio = {nu!r}: expected a number in (-1, 0.5)")
+
+
+@dataclass(frozen=True)
+class Panel:
+    """A wide-beam (2-D) panel of unit width.
+
+    Parameters
+    ----------
+    length : panel length a along the flow [m].
+    thickness : thickness h [m].
+    material : the panel's material.
+    bc : end conditions (leading edge first).
+    """
+
+    length: float
+    thickness: float
+    material: Material
+    bc: BoundaryConditions = BoundaryConditions("s", "s")
+
+    def __post_init__(self) -> None:
+        _require_positive("length", self.length)
+        _require_positive("thickness", self.thickness)
+
+    @property
+    def bending_rigidity(self) -> float:
+        """Plate bending rigidity D = E h^3 / (12 (1 - nu^2)) [N m] (per unit width)."""
+        m = self.material
+        return m.youngs_modulus * self.thickness**3 / (12.0 * (1.0 - m.poisson_ratio**2))
+
+    @property
+    def mass_per_area(self) -> float:
+        """Mass per unit area rho h [kg/m^2]."""
+        return self.material.density * self.thickness
+
+
+@dataclass(frozen=True)
+class Flow:
+    """Supersonic free stream over the panel's upper surface.
+
+    Parameters
+    ----------
+    mach : free-stream Mach number M (> 1; first-order piston theory is accurate above ~1.6).
+    dynamic_pressure : q = rho_inf U^2 / 2 [Pa].
+    velocity : free-stream speed U [m/s] (only the aerodynamic damping of Eq. (5) needs it).
+    """
+
+    mach: float
+    dynamic_pressure: float
+    velocity: float
+
+    def __post_init__(self) -> None:
+        m = self.mach
+        if not (isinstance(m, int | float) and math.isfinite(m) and m > 1.0):
+            raise ValueError(f"mach = {m!r}: expected a number > 1 (piston theory is supersonic)")
+        _require_positive("dynamic_pressure", self.dynamic_pressure)
+        _require_positive("velocity", self.velocity)

@@ -1,0 +1,86 @@
+"""The command-line interface, run in-process with tiny arguments."""
+
+import csv
+import json
+
+import pytest
+
+from panelflutter.cli import main
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_boundary_json(capsys):
+    code, out, err = run(capsys, "boundary", "--elements", "4", "--bc", "ss", "--json")
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert {"lambda_cr", "omega_cr", "mode_pair", "kind", "elements", "bc"} <= data.keys()
+    assert data["lambda_cr"] == pytest.approx(342.347255, rel=1e-6)
+    assert data["mode_pair"] == [1, 2] and data["kind"] == "flutter"
+    assert data["lambda_orientation"] == pytest.approx(data["lambda_cr"], rel=1e-8)
+
+
+def test_boundary_text_and_damping(capsys):
+    code, out, _ = run(capsys, "boundary", "-n", "6", "--damping", "0.5")
+    assert code == 0 and "flutter at lambda_cr = 343.1" in out and "g_a = 0.5" in out
+
+
+def test_divergence_json(capsys):
+    code, out, _ = run(capsys, "boundary", "-n", "8", "--bc", "ss", "--inplane", "12", "--json")
+    assert code == 0 and json.loads(out)["kind"] == "divergence"
+
+
+def test_sweep_json_csv_png(capsys, tmp_path):
+    csv_path = tmp_path / "s.csv"
+    prefix = tmp_path / "fig3"
+    code, out, _ = run(capsys, "sweep", "-n", "4", "--lambda-max", "400", "--points", "5",
+                       "--modes", "3", "--out", str(csv_path), "--png", str(prefix), "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["lambda"] == [0.0, 100.0, 200.0, 300.0, 400.0]
+    assert len(data["omega2_real"]) == 5 and len(data["omega2_real"][0]) == 3
+    assert data["angle_deg"][0] == pytest.approx(90.0)
+    rows = list(csv.reader(csv_path.read_text().splitlines()))
+    assert len(rows) == 6 and rows[0][0] == "lambda"
+    for name in ("fig3-eigenvalues.png", "fig3-angle.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["s.csv", "fig3-eigenvalues.png", "fig3-angle.png"])  # no temporary leftovers
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["boundary", "--elements", "0"], "--elements"),
+        (["boundary", "--elements", "2.5"], "--elements"),
+        (["boundary", "--elements", "4", "--bc", "xx"], "bc = 'xx'"),
+        (["boundary", "--elements", "4", "--inplane", "nan"], "--inplane"),
+        (["boundary", "--elements", "4", "--lambda-max", "-1"], "--lambda-max"),
+        (["boundary", "--elements", "4", "--lambda-max", "inf"], "--lambda-max"),
+        (["boundary", "--elements", "1", "--bc", "cc"], "n_elements = 1"),
+        (["sweep", "--elements", "4", "--lambda-max", "10", "--points", "1"], "--points"),
+        (["sweep", "--elements", "4", "--lambda-max", "10", "--out", "/nonexistent/x.csv"],
+         "does not exist"),
+        (["nosuchcommand"], "No such command"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(capsys, args, needle):
+    code, out, err = run(capsys, *args)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("panelflutter: error:")
+    assert needle in err
+
+
+def test_no_instability_is_a_clear_message(capsys):
+    code, out, err = run(capsys, "boundary", "-n", "4", "--lambda-max", "100")
+    assert code == 1 and out == "" and "no flutter or divergence" in err
+
+
+def test_version(capsys):
+    code, out, _ = run(capsys, "--version")
+    assert code == 0 and out.startswith("panelflutter, version ")
