@@ -1,0 +1,467 @@
+"""LQR flutter control with piezoelectric bending moments (section III, Eqs. (9)-(15)).
+
+The controlled equation of motion is Eq. (3) with the control moments ``u`` entering through an
+input matrix ``Bu`` (the force/moment distribution of the actuators, :func:`input_matrix`):
+
+    M Q'' + (K + lambda (D / a^3) Ka) Q = Bu u.
+
+A regulator is designed on the structural model at a fixed *design pressure* A_c (Eq. (9)):
+
+    x = [Q, Q'],   F = [[0, I], [-M^-1 (K + A_c (D / a^3) Ka), 0]],   B = [[0], [M^-1 Bu]],
+
+minimising the cost of Eq. (10) with Q = q I and R = r I.  The Riccati solution P (Eq. (12))
+gives the full-state feedback u = G x with G = -R^-1 B^T P = [G1 G2] (Eq. (11)), so the closed loop
+is
+
+    M Q'' - Bu G2 Q' + (K + lambda (D / a^3) Ka - Bu G1) Q = 0.
+
+**The stiffness change is Delta K = -Bu G1.**  The paper's Eq. (14) writes Delta K = M G1; that
+follows from its Eq. (13) only if the inputs are accelerations (B = [0 I]^T), and even then the
+sign is wrong: the lower-left block of F + B G is -M^-1 (K + A_c Ka) + G1 = -M^-1 (K + A_c Ka -
+M G1), i.e. Delta K = -M G1.  With moment inputs (the paper's remark after Eq. (15) that Delta K is
+nonzero only in the rotation rows holds only then) it is -Bu G1.  ``tests/test_control.py`` checks
+both: the sign against the closed-loop matrix, and against the closed form of a single-DOF LQR,
+whose position feedback must *add* stiffness.
+
+Units of the weights.  The paper's q values (1e-6 ... 1) are meaningful only in its own unit
+system: inches, pound-force and seconds (its material data are in psi and lbf s^2 / in^4).  With
+``weight_units="in-lbf"`` (the default) the design state is measured in inches (w, w') and radians
+(theta, theta'), and the moments in lbf in per inch of width, while the system and every result
+stay SI.  LQR is invariant under such a change of coordinates once the weights are transformed,
+so this is exactly the design the paper's program would make in its own units (tested against an
+assembly in inch-lbf units).  ``weight_units="system"`` applies q and r to the system's own units.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.linalg as sla
+
+from panelflutter.assembly import PanelSystem
+
+ACTUATOR_MODELS = ("joint", "patch")
+LAYOUTS = ("all", "interior", "ends")
+WEIGHT_UNITS = ("in-lbf", "system")
+
+#: metres per inch and newtons per pound-force (exact by definition).
+METRE_PER_INCH = 0.0254
+NEWTON_PER_LBF = 4.4482216152605
+
+#: A mode is uncontrollable when |psi^H B| / (|psi| |B|) of its left eigenvector is below this.
+CONTROLLABILITY_RTOL = 1e-9
+#: The closed loop of the design model must have max Re(s) below -this * (spectral radius).
+STABILITY_RTOL = 1e-12
+
+
+class UncontrollableModesError(ValueError):
+    """Some modes of the design model cannot be influenced by the actuators.
+
+    Attributes
+    ----------
+    modes : 1-based numbers of the uncontrollable structural modes (ascending Omega^2 at A_c).
+    omega2 : their nondimensional Omega^2.
+    """
+
+    def __init__(self, message: str, modes: tuple[int, ...], omega2: tuple[complex, ...]) -> None:
+        super().__init__(message)
+        self.modes = modes
+        self.omega2 = omega2
+
+
+@dataclass(frozen=True)
+class ActuatorLayout:
+    """Which elements carry piezo layer pairs, and how their moments act.
+
+    Parameters
+    ----------
+    elements : 1-based numbers of the actuated elements (ascending, distinct).
+    model : ``"joint"``: every joint touched by an actuated element carries an independent
+        moment input (the paper's Eq. (15), Fig. 2b); ``"patch"``: each element's layer pair
+        applies equal and opposite moments at its two joints (one input per patch), which is what a
+        uniform piezo layer does.
+    """
+
+    elements: tuple[int, ...]
+    model: Literal["joint", "patch"] = "joint"
+
+    def __post_init__(self) -> None:
+        els = self.elements
+        ok = (isinstance(els, tuple) and len(els) > 0
+              and all(isinstance(e, int) and not isinstance(e, bool) and e >= 1 for e in els)
+              and list(els) == sorted(set(els)))
+        if not ok:
+            raise ValueError(
+                f"elements = {els!r}: expected a non-empty ascending tuple of distinct "
+                "1-based element numbers"
+            )
+        if self.model not in ACTUATOR_MODELS:
+            raise ValueError(f"model = {self.model!r}: expected one of {ACTUATOR_MODELS}")
+
+
+def actuator_layout(
+    spec: str | Sequence[int], n_elements: int, model: str = "joint"
+) -> ActuatorLayout:
+    """The actuated elements of a named layout, generalised to N elements.
+
+    ``"all"`` is elements 1..N, ``"interior"`` 2..N-1 (elements 2 and 3 of the paper's 4-element
+    panel), ``"ends"`` 1 and N (elements 1 and 4); a sequence of numbers, or a string such as
+    ``"1,3"``, lists the elements explicitly.
+
+    Examples
+    --------
+    >>> actuator_layout("interior", 6).elements
+    (2, 3, 4, 5)
+    >>> actuator_layout("2, 1", 4, "patch")
+    ActuatorLayout(elements=(1, 2), model='patch')
+    """
+    n = n_elements
+    if not (isinstance(n, int | np.integer) and not isinstance(n, bool) and n >= 1):
+        raise ValueError(f"n_elements = {n!r}: expected an integer >= 1")
+    n = int(n)
+    if isinstance(spec, str) and spec.strip().lower() in LAYOUTS:
+        name = spec.strip().lower()
+        if name == "all":
+            els = tuple(range(1, n + 1))
+        elif name == "interior":
+            if n < 3:
+                raise ValueError(f"layout = 'interior': needs n_elements >= 3, got {n}")
+            els = tuple(range(2, n))
+        else:
+            if n < 2:
+                raise ValueError(f"layout = 'ends': needs n_elements >= 2, got {n}")
+            els = (1, n)
+    else:
+        els = _parse_elements(spec)
+        bad = [e for e in els if not 1 <= e <= n]
+        if bad:
+            raise ValueError(f"layout = {spec!r}: elements {bad} are outside 1..{n}")
+    return ActuatorLayout(els, model)  # type: ignore[arg-type]
+
+
+def _parse_elements(spec: str | Sequence[int]) -> tuple[int, ...]:
+    expected = f"expected one of {LAYOUTS} or a list of element numbers such as '1,4'"
+    try:
+        items = spec.replace(",", " ").split() if isinstance(spec, str) else list(spec)
+        if not all(isinstance(x, str | int | np.integer) and not isinstance(x, bool)
+                   for x in items):
+            raise ValueError
+        vals = [int(x) for x in items]
+    except (TypeError, ValueError):
+        raise ValueError(f"layout = {spec!r}: {expected}") from None
+    if not vals:
+        raise ValueError(f"layout = {spec!r}: {expected}")
+    return tuple(sorted(set(vals)))
+
+
+def input_matrix(system: PanelSystem, layout: ActuatorLayout) -> np.ndarray:
+    """The input matrix Bu (n_dofs x n_inputs): generalised forces of unit control moments.
+
+    ``joint``: one column per joint touched by an actuated element whose rotation is free, a unit
+    moment in that joint's rotation row (Fig. 2b).  ``patch``: one column per actuated element e,
+    -1 in the rotation row of its left joint and +1 in that of its right joint.  (Virtual work of a
+    uniform induced moment m on element e: integral of m dw''/dx = m (theta_e - theta_{e-1}); a
+    positive patch moment bends the element towards positive curvature.)  Rows of constrained
+    rotations are dropped, so both models act on rotation rows only.
+    """
+    n = system.n_elements
+    bad = [e for e in layout.elements if e > n]
+    if bad:
+        raise ValueError(f"layout.elements: {bad} are outside 1..{n} of the system")
+    columns = []
+    if layout.model == "joint":
+        joints = sorted({j for e in layout.elements for j in (e - 1, e)})
+        for j in joints:
+            d = system.joint_dof(j, rotation=True)
+            if d is not None:
+                col = np.zeros(system.n_dofs)
+                col[d] = 1.0
+                columns.append(col)
+    else:
+        for e in layout.elements:
+            col = np.zeros(system.n_dofs)
+            for j, sign in ((e - 1, -1.0), (e, 1.0)):
+                d = system.joint_dof(j, rotation=True)
+                if d is not None:
+                    col[d] = sign
+            if np.any(col):
+                columns.append(col)
+    if not columns:
+        raise ValueError(
+            f"layout = {layout!r}: every actuated rotation is constrained, no input remains"
+        )
+    return np.column_stack(columns)
+
+
+@dataclass(frozen=True, eq=False)
+class LQRDesign:
+    """A full-state LQR design at the design pressure A_c (Eqs. (9)-(14)).
+
+    Attributes
+    ----------
+    gain : G (n_inputs x 2 n), u = G x with x = [Q, Q'] in the system's units.
+    stiffness_gain, velocity_gain : G1 = G[:, :n] and G2 = G[:, n:].
+    riccati : P of Eq. (12), in the design units (see ``weight_units``).
+    input_matrix : Bu (n x n_inputs).
+    stiffness_change : Delta K = -Bu G1 (the paper's Eq. (14), sign corrected).
+    damping_change : Delta C = -Bu G2, the velocity feedback left out by the paper.
+    residual : relative Riccati residual of Eq. (12) (see :func:`lqr`).
+    closed_loop_eigenvalues : eigenvalues of F + B G at A_c [1/s in SI], all with Re < 0.
+    design_pressure, q, r : A_c and the weights.
+    layout : the actuators.
+    weight_units : ``"in-lbf"`` or ``"system"``.
+    """
+
+    gain: np.ndarray
+    stiffness_gain: np.ndarray
+    velocity_gain: np.ndarray
+    riccati: np.ndarray
+    input_matrix: np.ndarray
+    stiffness_change: np.ndarray
+    damping_change: np.ndarray
+    residual: float
+    closed_loop_eigenvalues: np.ndarray
+    design_pressure: float
+    q: float
+    r: float
+    layout: ActuatorLayout
+    weight_units: str
+
+
+def lqr(
+    f: np.ndarray, b: np.ndarray, q: float, r: float
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Continuous LQR with Q = q I and R = r I: ``(P, G, residual)``, G = -R^-1 B^T P.
+
+    P solves F^T P + P F - P B R^-1 B^T P + Q = 0 (Eq. (12)); the residual is the Frobenius norm
+    of the left-hand side relative to the sum of the norms of its four terms (a backward error).
+
+    Examples
+    --------
+    Scalar integrator x' = u: P = sqrt(q r), G = -sqrt(q / r).
+
+    >>> p, g, res = lqr(np.zeros((1, 1)), np.ones((1, 1)), 4.0, 1.0)
+    >>> float(p[0, 0]), float(g[0, 0])
+    (2.0, -2.0)
+    """
+    n, m = b.shape
+    qm = q * np.eye(n)
+    rm = r * np.eye(m)
+    try:
+        p = sla.solve_continuous_are(f, b, qm, rm)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ValueError(f"the Riccati equation has no stabilising solution ({exc})") from None
+    p = 0.5 * (p + p.T)
+    g = -(b.T @ p) / r
+    terms = (f.T @ p, p @ f, -(p @ b) @ (b.T @ p) / r, qm)
+    scale = sum(np.linalg.norm(x) for x in terms)
+    return p, g, float(np.linalg.norm(sum(terms)) / scale)
+
+
+def design_model(
+    system: PanelSystem, bu: np.ndarray, design_pressure: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The first-order design model (F, B) of Eq. (9) at lambda = A_c, in the system's units."""
+    n = system.n_dofs
+    k = system.aeroelastic_stiffness(design_pressure)
+    minv_k = np.linalg.solve(system.mass, k)
+    minv_bu = np.linalg.solve(system.mass, bu)
+    f = np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, np.zeros((n, n))]])
+    b = np.vstack([np.zeros_like(bu), minv_bu])
+    return f, b
+
+
+def _design_scaling(system: PanelSystem, weight_units: str) -> tuple[np.ndarray, float]:
+    """State scale S (design units per system unit, diagonal) and input scale c."""
+    n = system.n_dofs
+    if weight_units == "system":
+        return np.ones(2 * n), 1.0
+    per_dof = np.where(system.free_dofs % 2 == 0, 1.0 / METRE_PER_INCH, 1.0)
+    # a moment per unit width has the unit of a force: N m / m = N  ->  lbf in / in = lbf
+    return np.concatenate([per_dof, per_dof]), 1.0 / NEWTON_PER_LBF
+
+
+def uncontrollable_modes(
+    f: np.ndarray, b: np.ndarray, rtol: float = CONTROLLABILITY_RTOL
+) -> list[tuple[int, complex]]:
+    """Modes of x' = F x + B u that the inputs cannot reach (Popov-Belevitch-Hautus test).
+
+    For each eigenvalue s of F with left eigenvector psi, the mode is uncontrollable when
+    |psi^H B| / (|psi| |B|) < ``rtol``.  Returns ``(mode, s)`` pairs with 1-based structural mode
+    numbers (the pair +-s of an undamped mode counts once, ordered by |s|).
+    """
+    s, psi = sla.eig(f, left=True, right=False)
+    measure = np.linalg.norm(psi.conj().T @ b, axis=1) / (
+        np.linalg.norm(psi, axis=0) * np.linalg.norm(b)
+    )
+    order = np.argsort(np.abs(s), kind="stable")
+    out: list[tuple[int, complex]] = []
+    for rank, k in enumerate(order):
+        if measure[k] < rtol:
+            mode = rank // 2 + 1
+            if not out or out[-1][0] != mode:
+                out.append((mode, complex(s[k])))
+    return out
+
+
+def design_lqr(
+    system: PanelSystem,
+    layout: ActuatorLayout,
+    design_pressure: float,
+    q: float,
+    r: float,
+    *,
+    weight_units: str = "in-lbf",
+) -> LQRDesign:
+    """Design the LQR of Eqs. (9)-(12) at the design pressure A_c and derive Delta K.
+
+    Parameters
+    ----------
+    system : the dimensional (SI) panel system (``assemble_panel``); with
+        ``weight_units="system"`` any consistent system, e.g. the nondimensional one.
+    layout : the actuators (see :func:`actuator_layout`).
+    design_pressure : A_c, the lambda of the structural model the regulator is designed on.
+    q, r : the weights Q = q I (state) and R = r I (moments), both > 0.
+    weight_units : ``"in-lbf"`` (the paper's units; see the module docstring) or ``"system"``.
+
+    Raises
+    ------
+    UncontrollableModesError
+        If some modes cannot be reached by the actuators (possible with ``patch``: a mode whose
+        end rotations are equal on every actuated element); the message names them.
+    ValueError
+        On invalid input, or if the Riccati solution does not stabilise the design model.
+    """
+    for name, val in (("q", q), ("r", r)):
+        if not (isinstance(val, int | float) and np.isfinite(val) and val > 0):
+            raise ValueError(f"{name} = {val!r}: expected a positive finite weight")
+    if not (isinstance(design_pressure, int | float) and np.isfinite(design_pressure)):
+        raise ValueError(f"design_pressure = {design_pressure!r}: expected a finite number")
+    if weight_units not in WEIGHT_UNITS:
+        raise ValueError(f"weight_units = {weight_units!r}: expected one of {WEIGHT_UNITS}")
+    bu = input_matrix(system, layout)
+    f, b = design_model(system, bu, design_pressure)
+    scale, c = _design_scaling(system, weight_units)
+    # design coordinates: x_d = S x, u_d = c u
+    f_d = scale[:, None] * f / scale[None, :]
+    b_d = scale[:, None] * b / c
+    lost = uncontrollable_modes(f_d, b_d)
+    if lost:
+        w2 = tuple(complex(-s**2 / system.frequency_scale) for _, s in lost)
+        names = ", ".join(f"{m} (Omega^2 = {w.real:.6g})" for (m, _), w in zip(lost, w2,
+                                                                              strict=True))
+        raise UncontrollableModesError(
+            f"layout = {layout.elements} ({layout.model}): modes {names} of the design model at "
+            f"A_c = {design_pressure:g} cannot be controlled by these actuators (the Riccati "
+            "equation has no stabilising solution); add actuated elements or use the joint model",
+            tuple(m for m, _ in lost), w2,
+        )
+    p_d, g_d, residual = lqr(f_d, b_d, q, r)
+    g = g_d * scale[None, :] / c
+    n = system.n_dofs
+    g1, g2 = g[:, :n], g[:, n:]
+    closed = np.linalg.eigvals(f + b @ g)
+    radius = np.max(np.abs(closed))
+    if np.max(closed.real) >= -STABILITY_RTOL * radius:
+        raise ValueError(
+            f"the LQR at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} does not stabilise the "
+            f"design model (max Re(s) = {np.max(closed.real):.3g}); the Riccati solve is "
+            "ill-conditioned for these weights"
+        )
+    return LQRDesign(
+        gain=g, stiffness_gain=g1, velocity_gain=g2, riccati=p_d, input_matrix=bu,
+        stiffness_change=-bu @ g1, damping_change=-bu @ g2, residual=residual,
+        closed_loop_eigenvalues=closed, design_pressure=float(design_pressure), q=float(q),
+        r=float(r), layout=layout, weight_units=weight_units,
+    )
+
+
+def closed_loop_matrix(system: PanelSystem, design: LQRDesign, lam: float) -> np.ndarray:
+    """First-order matrix of the full closed loop at lambda: F(lambda) + B G (with G2)."""
+    f, b = design_model(system, design.input_matrix, lam)
+    return f + b @ design.gain
+
+
+def _growth_rate(system: PanelSystem, design: LQRDesign, lam: float) -> float:
+    """Largest Re(s) of the full closed loop, nondimensional (per unit tau)."""
+    s = np.linalg.eigvals(closed_loop_matrix(system, design, lam))
+    return float(np.max(s.real) / np.sqrt(system.frequency_scale))
+
+
+@dataclass(frozen=True)
+class ClosedLoopBoundary:
+    """Where the full closed loop (stiffness and velocity feedback) first becomes unstable.
+
+    Attributes
+    ----------
+    lambda_cr : the first lambda >= 0 with a growing mode (0 if already unstable at 0), or None
+        if the loop is stable up to ``lambda_max``.
+    lambda_max : the search limit.
+    """
+
+    lambda_cr: float | None
+    lambda_max: float
+
+
+def closed_loop_boundary(
+    system: PanelSystem,
+    design: LQRDesign,
+    *,
+    lambda_max: float = 5000.0,
+    step: float | None = None,
+    rtol: float = 1e-10,
+) -> ClosedLoopBoundary:
+    """The boundary of the full closed loop M Q'' - Bu G2 Q' + (K + lambda Ka - Bu G1) Q = 0.
+
+    Beyond the paper (which keeps only Delta K): the eigenvalues s of the first-order system
+    F(lambda) + B G are scanned along lambda and the first zero of max Re(s) is refined by
+    Brent's method.  With the velocity gain G2 the loop is damped, so this is a growth-rate
+    crossing rather than a coalescence.
+    """
+    from scipy.optimize import brentq
+
+    if not (np.isfinite(lambda_max) and lambda_max > 0):
+        raise ValueError(f"lambda_max = {lambda_max!r}: expected a positive finite number")
+    h = lambda_max / 200 if step is None else step
+    if not (np.isfinite(h) and 0 < h <= lambda_max):
+        raise ValueError(f"step = {step!r}: expected a positive number <= lambda_max")
+    prev = None
+    for lam in np.append(np.arange(0.0, lambda_max, h), lambda_max):
+        if _growth_rate(system, design, float(lam)) > 0:
+            break
+        prev = float(lam)
+    else:
+        return ClosedLoopBoundary(None, float(lambda_max))
+    if prev is None:
+        return ClosedLoopBoundary(0.0, float(lambda_max))
+    root = brentq(lambda x: _growth_rate(system, design, x), prev, float(lam),
+                  xtol=rtol * max(float(lam), 1.0))
+    return ClosedLoopBoundary(float(root), float(lambda_max))
+
+
+def control_moments(design: LQRDesign, displacement: np.ndarray) -> np.ndarray:
+    """Control inputs u = G1 Q of the stiffness feedback for a displacement state Q (Eq. (11)).
+
+    ``displacement`` may be complex (a mode shape); u then holds the complex amplitudes.
+    """
+    q = np.asarray(displacement)
+    n = design.stiffness_gain.shape[1]
+    if q.shape != (n,):
+        raise ValueError(f"displacement: expected shape ({n},), got {q.shape}")
+    return design.stiffness_gain @ q
+
+
+def joint_loads(design: LQRDesign, displacement: np.ndarray) -> np.ndarray:
+    """The joint forces and moments of Eq. (15), [F_1 M_1 ...] = Delta K Q, on the free DOFs.
+
+    The sign is that of a load *on the left-hand side* (the stiffness change); the actuators
+    apply -Delta K Q = Bu u.  Only the rotation rows are nonzero (moments).
+    """
+    q = np.asarray(displacement)
+    n = design.stiffness_change.shape[0]
+    if q.shape != (n,):
+        raise ValueError(f"displacement: expected shape ({n},), got {q.shape}")
+    return design.stiffness_change @ q
