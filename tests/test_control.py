@@ -5,6 +5,7 @@ import pytest
 
 from panelflutter.assembly import PanelSystem, assemble, assemble_panel
 from panelflutter.control import (
+    GROWTH_RTOL,
     METRE_PER_INCH,
     NEWTON_PER_LBF,
     ActuatorLayout,
@@ -141,11 +142,39 @@ def test_uncontrollable_modes_are_named():
     # clamped-clamped, 2 elements: free DOFs w1, th1; the symmetric mode 1 has th1 = 0, so no
     # moment at the middle joint (both patches act only there) can reach it
     s = assemble(2, "cc")
-    with pytest.raises(UncontrollableModesError, match="modes 1") as info:
-        design_lqr(s, actuator_layout("all", 2, "patch"), 0.0, 1.0, 1.0, weight_units="system")
+    lay = actuator_layout("all", 2, "patch")
+    with pytest.raises(UncontrollableModesError, match="modes 1 ") as info:
+        design_lqr(s, lay, 0.0, 1.0, 1.0, weight_units="system", uncontrollable="raise")
     assert info.value.modes == (1,)
     assert info.value.omega2[0].real == pytest.approx(
         np.linalg.eigvals(np.linalg.solve(s.mass, s.stiffness)).real.min(), rel=1e-8)
+
+
+def test_patch_design_excludes_the_uncontrollable_mode():
+    # simply supported, patches on all elements: the highest FE mode (equal rotations, w = 0 at
+    # the joints) has zero mean curvature on every element and cannot be reached
+    s = assemble_panel(PANEL, 4)
+    lay = actuator_layout("all", 4, "patch")
+    omega2 = np.sort(np.linalg.eigvals(np.linalg.solve(s.mass, s.stiffness)).real)
+    with pytest.raises(UncontrollableModesError, match="modes 8 "):
+        design_lqr(s, lay, 0.0, 0.1, 0.1, uncontrollable="raise")
+    d = design_lqr(s, lay, 0.0, 0.1, 0.1)
+    assert d.excluded_modes == (8,) and d.residual < 1e-9
+    cl = d.closed_loop_eigenvalues
+    # the excluded mode keeps its open-loop frequency, every other one is damped
+    kept = np.abs(cl.real) < 1e-9 * np.abs(cl).max()
+    assert kept.sum() == 2
+    np.testing.assert_allclose(np.abs(cl[kept]) ** 2, omega2[-1], rtol=1e-8)
+    assert np.all(cl[~kept].real < 0)
+    assert np.all(d.stiffness_change[s.free_dofs % 2 == 0] == 0)
+    # a growing uncontrollable mode cannot be excluded: a hand-made system whose w DOF has a
+    # negative stiffness (divergent) and no coupling to the actuated rotation
+    eye = np.eye(2)
+    s2 = PanelSystem(eye, np.diag([1.0, -1.0]), 0 * eye, 0 * eye, np.array([1, 2]), 1,
+                     BoundaryConditions.parse("ss"))
+    with pytest.raises(UncontrollableModesError, match="unstable") as info:
+        design_lqr(s2, ActuatorLayout((1,)), 0.0, 1.0, 1.0, weight_units="system")
+    assert info.value.modes == (1,)
 
 
 def test_inch_weights_equal_a_design_in_inch_units():
@@ -188,5 +217,7 @@ def test_full_closed_loop_boundary_is_damped_by_g2():
     assert full.lambda_cr is not None
     # the full loop is stable at A_c by design, and its velocity feedback only adds damping here
     assert full.lambda_cr > 300.0 and full.lambda_cr >= stiff - 1.0
-    growth = np.linalg.eigvals(closed_loop_matrix(s, d, full.lambda_cr)).real.max()
-    assert abs(growth) < 1e-6 * np.sqrt(s.frequency_scale)
+    # at the boundary the least damped mode grows at the ratio Re(s) / |s| = GROWTH_RTOL
+    ev = np.linalg.eigvals(closed_loop_matrix(s, d, full.lambda_cr))
+    assert np.max(ev.real / np.abs(ev)) == pytest.approx(GROWTH_RTOL, rel=1e-6)
+    assert full.lambda_lower == 0.0

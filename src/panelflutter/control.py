@@ -42,6 +42,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from panelflutter.assembly import PanelSystem
+from panelflutter.flutter import COMPLEX_RTOL
 
 ACTUATOR_MODELS = ("joint", "patch")
 LAYOUTS = ("all", "interior", "ends")
@@ -51,8 +52,8 @@ WEIGHT_UNITS = ("in-lbf", "system")
 METRE_PER_INCH = 0.0254
 NEWTON_PER_LBF = 4.4482216152605
 
-#: A mode is uncontrollable when |psi^H B| / (|psi| |B|) of its left eigenvector is below this.
-CONTROLLABILITY_RTOL = 1e-9
+#: A mode is uncontrollable when |z^H Bu| / (|z| |Bu|) of its left eigenvector is below this.
+CONTROLLABILITY_RTOL = 1e-8
 #: The closed loop of the design model must have max Re(s) below -this * (spectral radius).
 STABILITY_RTOL = 1e-12
 
@@ -209,10 +210,13 @@ class LQRDesign:
     stiffness_change : Delta K = -Bu G1 (the paper's Eq. (14), sign corrected).
     damping_change : Delta C = -Bu G2, the velocity feedback left out by the paper.
     residual : relative Riccati residual of Eq. (12) (see :func:`lqr`).
-    closed_loop_eigenvalues : eigenvalues of F + B G at A_c [1/s in SI], all with Re < 0.
+    closed_loop_eigenvalues : eigenvalues of F + B G at A_c [1/s in SI], all with Re < 0 except
+        those of excluded modes.
     design_pressure, q, r : A_c and the weights.
     layout : the actuators.
     weight_units : ``"in-lbf"`` or ``"system"``.
+    excluded_modes : 1-based numbers of uncontrollable modes left out of the design (they keep
+        their open-loop eigenvalues; see ``uncontrollable`` of :func:`design_lqr`).
     """
 
     gain: np.ndarray
@@ -229,6 +233,7 @@ class LQRDesign:
     r: float
     layout: ActuatorLayout
     weight_units: str
+    excluded_modes: tuple[int, ...] = ()
 
 
 def lqr(
@@ -285,26 +290,72 @@ def _design_scaling(system: PanelSystem, weight_units: str) -> tuple[np.ndarray,
 
 
 def uncontrollable_modes(
-    f: np.ndarray, b: np.ndarray, rtol: float = CONTROLLABILITY_RTOL
-) -> list[tuple[int, complex]]:
-    """Modes of x' = F x + B u that the inputs cannot reach (Popov-Belevitch-Hautus test).
+    system: PanelSystem, bu: np.ndarray, design_pressure: float,
+    rtol: float = CONTROLLABILITY_RTOL,
+) -> list[UncontrollableMode]:
+    """Structural modes of the design model that the inputs cannot reach (PBH test).
 
-    For each eigenvalue s of F with left eigenvector psi, the mode is uncontrollable when
-    |psi^H B| / (|psi| |B|) < ``rtol``.  Returns ``(mode, s)`` pairs with 1-based structural mode
-    numbers (the pair +-s of an undamped mode counts once, ordered by |s|).
+    A left eigenvector y of F belongs to a structural left eigenvector z, z^T (K + A_c Ka) =
+    Omega^2 z^T M, and y^T B = z^T Bu; the mode is uncontrollable when |z^H Bu| / (|z| |Bu|) <
+    ``rtol``, z measured in the nondimensional DOFs (w / a, theta) so the test is unit-free.
+    (With ``patch`` actuators on a simply supported panel the highest FE mode - equal rotations
+    at every joint, zero deflection at the joints - has zero mean curvature on every element and
+    is uncontrollable at A_c = 0.)
     """
-    s, psi = sla.eig(f, left=True, right=False)
-    measure = np.linalg.norm(psi.conj().T @ b, axis=1) / (
-        np.linalg.norm(psi, axis=0) * np.linalg.norm(b)
-    )
-    order = np.argsort(np.abs(s), kind="stable")
-    out: list[tuple[int, complex]] = []
-    for rank, k in enumerate(order):
-        if measure[k] < rtol:
-            mode = rank // 2 + 1
-            if not out or out[-1][0] != mode:
-                out.append((mode, complex(s[k])))
+    k = system.aeroelastic_stiffness(design_pressure)
+    mu, zl, vr = sla.eig(k, system.mass, left=True, right=True)
+    omega2 = mu / system.frequency_scale
+    order = np.lexsort((omega2.imag, omega2.real))
+    to_nd = np.where(system.free_dofs % 2 == 0, system.length, 1.0)
+    out = []
+    for rank, j in enumerate(order):
+        z = zl[:, j] * to_nd
+        measure = np.linalg.norm(z.conj() @ bu) / (np.linalg.norm(z) * np.linalg.norm(bu))
+        if measure < rtol:
+            out.append(UncontrollableMode(rank + 1, complex(omega2[j]), zl[:, j], vr[:, j]))
     return out
+
+
+@dataclass(frozen=True, eq=False)
+class UncontrollableMode:
+    """A structural mode the actuators cannot reach.
+
+    Attributes
+    ----------
+    mode : 1-based number (ascending Re Omega^2 of the design model).
+    omega2 : its Omega^2 (nondimensional).
+    left, right : its left and right eigenvectors (system DOFs).
+    """
+
+    mode: int
+    omega2: complex
+    left: np.ndarray
+    right: np.ndarray
+
+
+def _controllable_subspace(
+    modes: Sequence[UncontrollableMode], scale: np.ndarray, mass: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal basis U of the controllable subspace and the oblique projector onto it.
+
+    In design coordinates: the uncontrollable left subspace of F is spanned by [M z; 0] and
+    [0; M z] and the right one by [phi; 0] and [0; phi] (real and imaginary parts).
+    """
+    n = mass.shape[0]
+    zero = np.zeros(n)
+    ys, vs = [], []
+    for m in modes:
+        for part in (np.real, np.imag):
+            mz, phi = part(mass.T @ m.left), part(m.right)
+            if np.linalg.norm(mz) > 0:
+                ys += [np.concatenate([mz, zero]), np.concatenate([zero, mz])]
+                vs += [np.concatenate([phi, zero]), np.concatenate([zero, phi])]
+    y = np.column_stack(ys) / scale[:, None]
+    v = np.column_stack(vs) * scale[:, None]
+    y = sla.orth(y)
+    u = sla.null_space(y.T)
+    projector = np.eye(2 * n) - v @ np.linalg.lstsq(y.T @ v, y.T, rcond=None)[0]
+    return u, projector
 
 
 def design_lqr(
@@ -315,6 +366,7 @@ def design_lqr(
     r: float,
     *,
     weight_units: str = "in-lbf",
+    uncontrollable: str = "exclude",
 ) -> LQRDesign:
     """Design the LQR of Eqs. (9)-(12) at the design pressure A_c and derive Delta K.
 
@@ -326,12 +378,20 @@ def design_lqr(
     design_pressure : A_c, the lambda of the structural model the regulator is designed on.
     q, r : the weights Q = q I (state) and R = r I (moments), both > 0.
     weight_units : ``"in-lbf"`` (the paper's units; see the module docstring) or ``"system"``.
+    uncontrollable : what to do with modes the actuators cannot reach (possible with
+        ``patch``: a mode whose end rotations are equal on every actuated element, see
+        :func:`uncontrollable_modes`).  ``"exclude"``: if they are not growing (Omega^2 real and
+        positive, as for every mode of the undamped panel below flutter), design on the
+        controllable subspace (Kalman decomposition: the Riccati equation on the invariant
+        subspace orthogonal to their left eigenvectors, the feedback applied to the oblique
+        projection of the state onto it); the modes keep their open-loop eigenvalues and are
+        listed in ``LQRDesign.excluded_modes``.  ``"raise"``: always fail.
 
     Raises
     ------
     UncontrollableModesError
-        If some modes cannot be reached by the actuators (possible with ``patch``: a mode whose
-        end rotations are equal on every actuated element); the message names them.
+        If some modes cannot be reached and ``uncontrollable="raise"``, or one of them is
+        unstable (no controller can stabilise it); the message names them.
     ValueError
         On invalid input, or if the Riccati solution does not stabilise the design model.
     """
@@ -342,30 +402,45 @@ def design_lqr(
         raise ValueError(f"design_pressure = {design_pressure!r}: expected a finite number")
     if weight_units not in WEIGHT_UNITS:
         raise ValueError(f"weight_units = {weight_units!r}: expected one of {WEIGHT_UNITS}")
+    if uncontrollable not in ("exclude", "raise"):
+        raise ValueError(f"uncontrollable = {uncontrollable!r}: expected 'exclude' or 'raise'")
     bu = input_matrix(system, layout)
     f, b = design_model(system, bu, design_pressure)
     scale, c = _design_scaling(system, weight_units)
     # design coordinates: x_d = S x, u_d = c u
     f_d = scale[:, None] * f / scale[None, :]
     b_d = scale[:, None] * b / c
-    lost = uncontrollable_modes(f_d, b_d)
-    if lost:
-        w2 = tuple(complex(-s**2 / system.frequency_scale) for _, s in lost)
-        names = ", ".join(f"{m} (Omega^2 = {w.real:.6g})" for (m, _), w in zip(lost, w2,
-                                                                              strict=True))
+    lost = uncontrollable_modes(system, bu, design_pressure)
+    growing = [m for m in lost
+               if abs(m.omega2.imag) > COMPLEX_RTOL * abs(m.omega2) or m.omega2.real <= 0]
+    if lost and (uncontrollable == "raise" or growing):
+        names = ", ".join(f"{m.mode} (Omega^2 = {m.omega2.real:.6g}"
+                          + (f"{m.omega2.imag:+.3g}j" if m.omega2.imag else "") + ")"
+                          for m in lost)
+        why = ("unstable, so no controller can stabilise the design model" if growing else
+               "excluded only with uncontrollable='exclude'")
         raise UncontrollableModesError(
             f"layout = {layout.elements} ({layout.model}): modes {names} of the design model at "
-            f"A_c = {design_pressure:g} cannot be controlled by these actuators (the Riccati "
-            "equation has no stabilising solution); add actuated elements or use the joint model",
-            tuple(m for m, _ in lost), w2,
+            f"A_c = {design_pressure:g} cannot be reached by these actuators ({why}); add "
+            "actuated elements or use the joint model",
+            tuple(m.mode for m in lost), tuple(m.omega2 for m in lost),
         )
-    p_d, g_d, residual = lqr(f_d, b_d, q, r)
+    if lost:
+        basis, projector = _controllable_subspace(lost, scale, system.mass)
+        p_r, g_r, residual = lqr(basis.T @ f_d @ basis, basis.T @ b_d, q, r)
+        p_d = basis @ p_r @ basis.T
+        g_d = g_r @ basis.T @ projector
+        closed_r = np.linalg.eigvals(basis.T @ (f_d + b_d @ g_d) @ basis)
+    else:
+        p_d, g_d, residual = lqr(f_d, b_d, q, r)
+        closed_r = None
     g = g_d * scale[None, :] / c
     n = system.n_dofs
     g1, g2 = g[:, :n], g[:, n:]
     closed = np.linalg.eigvals(f + b @ g)
+    check = closed if closed_r is None else closed_r
     radius = np.max(np.abs(closed))
-    if np.max(closed.real) >= -STABILITY_RTOL * radius:
+    if np.max(check.real) >= -STABILITY_RTOL * radius:
         raise ValueError(
             f"the LQR at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} does not stabilise the "
             f"design model (max Re(s) = {np.max(closed.real):.3g}); the Riccati solve is "
@@ -376,6 +451,7 @@ def design_lqr(
         stiffness_change=-bu @ g1, damping_change=-bu @ g2, residual=residual,
         closed_loop_eigenvalues=closed, design_pressure=float(design_pressure), q=float(q),
         r=float(r), layout=layout, weight_units=weight_units,
+        excluded_modes=tuple(m.mode for m in lost),
     )
 
 
@@ -385,24 +461,34 @@ def closed_loop_matrix(system: PanelSystem, design: LQRDesign, lam: float) -> np
     return f + b @ design.gain
 
 
+#: A closed-loop mode counts as growing when its growth ratio Re(s) / |s| exceeds this.
+#: Slower growth - e.g. of an uncontrollable FE mode that the aerodynamic coupling destabilises
+#: weakly once the other modes are damped (damping ratio ~ -2e-7 at lambda = 100) - is far below
+#: the structural damping of any real panel and is not counted.
+GROWTH_RTOL = 1e-4
+
+
 def _growth_rate(system: PanelSystem, design: LQRDesign, lam: float) -> float:
-    """Largest Re(s) of the full closed loop, nondimensional (per unit tau)."""
+    """max over the modes of Re(s) / |s| - GROWTH_RTOL (> 0: growing)."""
     s = np.linalg.eigvals(closed_loop_matrix(system, design, lam))
-    return float(np.max(s.real) / np.sqrt(system.frequency_scale))
+    return float(np.max(s.real / np.maximum(np.abs(s), 1e-300)) - GROWTH_RTOL)
 
 
 @dataclass(frozen=True)
 class ClosedLoopBoundary:
-    """Where the full closed loop (stiffness and velocity feedback) first becomes unstable.
+    """The stable window of the full closed loop (stiffness and velocity feedback) around A_c.
 
     Attributes
     ----------
-    lambda_cr : the first lambda >= 0 with a growing mode (0 if already unstable at 0), or None
-        if the loop is stable up to ``lambda_max``.
+    lambda_cr : the first lambda above A_c with a growing mode (the flutter boundary of the
+        controlled panel), or None if stable up to ``lambda_max``.
+    lambda_lower : the lower edge of the stable window, 0 if stable down to lambda = 0 (a
+        regulator designed at A_c > 0 may destabilise the panel at low pressure).
     lambda_max : the search limit.
     """
 
     lambda_cr: float | None
+    lambda_lower: float
     lambda_max: float
 
 
@@ -417,9 +503,9 @@ def closed_loop_boundary(
     """The boundary of the full closed loop M Q'' - Bu G2 Q' + (K + lambda Ka - Bu G1) Q = 0.
 
     Beyond the paper (which keeps only Delta K): the eigenvalues s of the first-order system
-    F(lambda) + B G are scanned along lambda and the first zero of max Re(s) is refined by
-    Brent's method.  With the velocity gain G2 the loop is damped, so this is a growth-rate
-    crossing rather than a coalescence.
+    F(lambda) + B G are scanned from A_c (stable by design) up and down along lambda, and the
+    crossings of the largest growth rate (see :data:`GROWTH_RTOL`) are refined by Brent's method.
+    With G2 the loop is damped, so these are growth-rate crossings rather than coalescences.
     """
     from scipy.optimize import brentq
 
@@ -428,18 +514,25 @@ def closed_loop_boundary(
     h = lambda_max / 200 if step is None else step
     if not (np.isfinite(h) and 0 < h <= lambda_max):
         raise ValueError(f"step = {step!r}: expected a positive number <= lambda_max")
-    prev = None
-    for lam in np.append(np.arange(0.0, lambda_max, h), lambda_max):
-        if _growth_rate(system, design, float(lam)) > 0:
-            break
-        prev = float(lam)
-    else:
-        return ClosedLoopBoundary(None, float(lambda_max))
-    if prev is None:
-        return ClosedLoopBoundary(0.0, float(lambda_max))
-    root = brentq(lambda x: _growth_rate(system, design, x), prev, float(lam),
-                  xtol=rtol * max(float(lam), 1.0))
-    return ClosedLoopBoundary(float(root), float(lambda_max))
+    a_c = min(max(design.design_pressure, 0.0), lambda_max)
+
+    def g(x: float) -> float:
+        return _growth_rate(system, design, x)
+
+    def crossing(points: np.ndarray) -> float | None:
+        prev = float(points[0])
+        for lam in points[1:]:
+            if g(float(lam)) > 0:
+                lo, hi = sorted((prev, float(lam)))
+                return float(brentq(g, lo, hi, xtol=rtol * max(hi, 1.0)))
+            prev = float(lam)
+        return None
+
+    if g(a_c) > 0:  # pragma: no cover - design_lqr guarantees stability at A_c
+        raise ValueError(f"the closed loop is not stable at A_c = {a_c:g}")
+    upper = crossing(np.append(np.arange(a_c, lambda_max, h), lambda_max))
+    lower = crossing(np.append(np.arange(a_c, 0.0, -h), 0.0)) if a_c > 0 else None
+    return ClosedLoopBoundary(upper, 0.0 if lower is None else lower, float(lambda_max))
 
 
 def control_moments(design: LQRDesign, displacement: np.ndarray) -> np.ndarray:

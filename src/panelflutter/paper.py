@@ -1,0 +1,331 @@
+"""The paper's example (section IV): its data in SI, the calibration, and Tables 1, 3, 5 and 7.
+
+Units.  The paper mixes inch-pound-force-second data (E = 10 Mpsi, rho = 0.025 lbf s^2/in^4) with
+SI piezo data; everything is converted to SI here (the conversions are tested).  The density is
+used **as printed**: 0.025 lbf s^2/in^4 = 267 172 kg/m^3, about 99 times aluminium's 2700 kg/m^3
+(0.000254 lbf s^2/in^4; the printed value looks like a slip for 0.00025).  It changes nothing in
+lambda, the eigenvectors or Omega^2 (all nondimensional, independent of rho h), but it lowers the
+dimensional frequencies by a factor of ~10 and so enters the LQR design (the velocity states
+are 10 times smaller for the same motion); the calibration absorbs it (see below).
+
+Calibration.  The paper does not give the panel length l, the thickness t or the control weight
+r (R = r I).  They are fitted by least squares over a small grid (then refined by Nelder-Mead
+in log space) to the 18 controlled 4-element flutter speeds of Tables 1, 3 and 5, minimising
+sum log^2(lambda / lambda_paper); a row whose design fails or is unstable at lambda = 0 counts
+as a factor of 20.  Only l and the combination r t^4 (the weight of the rotation rates) are well
+determined: along r t^4 = const the fit hardly changes, so t is kept at a plausible thickness.
+The 6- and 8-element values of Table 7 are withheld in the shared copy of the paper and are not
+used; their rows are computed from the same calibration.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from panelflutter.assembly import PanelSystem, assemble_panel
+from panelflutter.control import (
+    LQRDesign,
+    actuator_layout,
+    closed_loop_boundary,
+    design_lqr,
+)
+from panelflutter.eigen import pencil
+from panelflutter.flutter import FlutterBoundary, NoInstabilityError, flutter_boundary
+from panelflutter.model import Material, Panel
+from panelflutter.piezo import PiezoLayer
+
+#: exact conversion factors
+METRE_PER_INCH = 0.0254
+NEWTON_PER_LBF = 4.4482216152605
+PASCAL_PER_PSI = NEWTON_PER_LBF / METRE_PER_INCH**2
+#: aluminium's mass density [kg/m^3], for the README's remark on the printed rho
+ALUMINIUM_DENSITY = 2700.0
+
+
+def inches(x: float) -> float:
+    """Inches to metres."""
+    return x * METRE_PER_INCH
+
+
+def psi(x: float) -> float:
+    """Pounds-force per square inch to pascals."""
+    return x * PASCAL_PER_PSI
+
+
+def lbf_s2_per_in4(x: float) -> float:
+    """Mass density in lbf s^2 / in^4 (slinch / in^3) to kg / m^3."""
+    return x * NEWTON_PER_LBF / METRE_PER_INCH**4
+
+
+#: The panel material as printed: E = 10 Mpsi, nu = 0.3, rho = 0.025 lbf s^2/in^4.
+PAPER_MATERIAL = Material(psi(10e6), 0.3, lbf_s2_per_in4(0.025))
+#: The piezo layers: 0.0005 m, 66 GPa, 0.31, 7800 kg/m^3, d31, h31, E_max (section IV).
+PAPER_PIEZO = PiezoLayer(5e-4, 66e9, 0.31, 7800.0, -190e-12, -1.622e9, 5e5)
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The unknowns of the paper's example.
+
+    Parameters
+    ----------
+    length : panel length l [m].
+    thickness : panel thickness t [m].
+    r : the control weight R = r I (in the paper's inch-lbf units, like q).
+    actuator_model : ``"joint"`` or ``"patch"``.
+    """
+
+    length: float
+    thickness: float
+    r: float
+    actuator_model: str = "patch"
+
+    def panel(self) -> Panel:
+        """The simply supported panel of the paper's material."""
+        return Panel(self.length, self.thickness, PAPER_MATERIAL)
+
+    def as_dict(self) -> dict[str, float | str]:
+        """JSON-ready fields, with the lengths also in inches."""
+        return {"length_m": self.length, "thickness_m": self.thickness,
+                "length_in": self.length / METRE_PER_INCH,
+                "thickness_in": self.thickness / METRE_PER_INCH,
+                "r": self.r, "actuator_model": self.actuator_model}
+
+
+#: The fitted defaults (see :func:`calibrate` and the README): patch actuators.
+DEFAULT_CALIBRATION = Calibration(inches(4.27), inches(0.0306), 0.147, "patch")
+#: The best fit with joint actuators, for the README's comparison.
+JOINT_CALIBRATION = Calibration(inches(2.91), inches(0.0637), 0.01005, "joint")
+
+
+@dataclass(frozen=True)
+class PaperRow:
+    """One row of Tables 1, 3, 5 or 7.
+
+    ``layout`` is ``"all"``, ``"interior"``, ``"ends"`` or ``"uncontrolled"`` (then
+    ``design_pressure`` and ``q`` are None); ``lambda_paper`` is None where withheld.
+    """
+
+    table: int
+    layout: str
+    elements: int
+    design_pressure: float | None
+    q: float | None
+    lambda_paper: float | None
+
+
+def _rows() -> tuple[PaperRow, ...]:
+    t1 = [(0, 1.0, 50), (0, 0.1, 200), (0, 0.01, 300), (300, 1e-5, 350), (300, 1e-4, 450),
+          (400, 1e-5, 500), (400, 1e-4, 650)]
+    t3 = [(0, 0.01, 100), (0, 0.001, 250), (300, 1e-5, 400), (300, 1e-4, 425),
+          (400, 1e-5, 450), (400, 1e-4, 500)]
+    t5 = [(200, 1e-3, 400), (300, 1e-3, 600), (300, 1e-2, 650), (400, 1e-6, 475),
+          (400, 1e-5, 500)]
+    rows: list[PaperRow] = []
+    for table, layout, data in ((1, "all", t1), (3, "interior", t3), (5, "ends", t5)):
+        rows.append(PaperRow(table, "uncontrolled", 4, None, None, 343.0))
+        rows += [PaperRow(table, layout, 4, float(a), q, float(lp)) for a, q, lp in data]
+    # Table 7: its caption says "two end elements", but its 4-element column is Table 1
+    # (all elements controlled); the 6- and 8-element values are withheld (None)
+    for n in (4, 6, 8):
+        rows.append(PaperRow(7, "uncontrolled", n, None, None, 343.0))
+        rows += [PaperRow(7, "all", n, float(a), q, float(lp) if n == 4 else None)
+                 for a, q, lp in t1]
+    return tuple(rows)
+
+
+PAPER_ROWS: tuple[PaperRow, ...] = _rows()
+#: The rows the calibration is fitted to: the controlled 4-element rows of Tables 1, 3 and 5.
+CALIBRATION_ROWS: tuple[PaperRow, ...] = tuple(
+    r for r in PAPER_ROWS if r.table in (1, 3, 5) and r.layout != "uncontrolled"
+)
+
+
+@dataclass(frozen=True)
+class RowResult:
+    """Our value for one row.
+
+    Attributes
+    ----------
+    row : the paper's row.
+    lambda_cr : the boundary with Delta K only (as in the paper); None if the design failed.
+    kind : ``"flutter"``, ``"divergence"`` or the failure (``"design failed: ..."``).
+    lambda_orientation : the eigenvector-orientation boundary (angle -> 0).
+    lambda_cr_full : the boundary of the full closed loop with G2 (None: stable to the limit).
+    mode_pair : the coalescing modes.
+    """
+
+    row: PaperRow
+    lambda_cr: float | None
+    kind: str
+    lambda_orientation: float | None = None
+    lambda_cr_full: float | None = None
+    mode_pair: tuple[int, int] | None = None
+
+    @property
+    def deviation(self) -> float | None:
+        """lambda / lambda_paper - 1, or None."""
+        if self.row.lambda_paper is None or self.lambda_cr is None:
+            return None
+        return self.lambda_cr / self.row.lambda_paper - 1.0
+
+
+def paper_system(calibration: Calibration, n_elements: int) -> PanelSystem:
+    """The dimensional (SI) system of the paper's panel."""
+    return assemble_panel(calibration.panel(), n_elements)
+
+
+def design_for(row: PaperRow, calibration: Calibration, system: PanelSystem) -> LQRDesign:
+    """The LQR of a controlled row."""
+    if row.design_pressure is None or row.q is None:
+        raise ValueError(f"row = {row!r}: the uncontrolled row has no controller")
+    layout = actuator_layout(row.layout, row.elements, calibration.actuator_model)
+    return design_lqr(system, layout, row.design_pressure, row.q, calibration.r)
+
+
+def _boundary(p, lambda_max: float, step: float, rtol: float, orientation: bool
+              ) -> FlutterBoundary | None:
+    try:
+        return flutter_boundary(p, lambda_max=lambda_max, step=step, rtol=rtol,
+                                orientation=orientation)
+    except NoInstabilityError:
+        return None
+
+
+def compute_row(
+    row: PaperRow,
+    calibration: Calibration = DEFAULT_CALIBRATION,
+    *,
+    lambda_max: float = 3000.0,
+    step: float = 5.0,
+    full: bool = True,
+    rtol: float = 1e-10,
+) -> RowResult:
+    """Our flutter speed for one row (stiffness-only, and with ``full`` also with G2)."""
+    system = paper_system(calibration, row.elements)
+    if row.layout == "uncontrolled":
+        b = _boundary(pencil(system), lambda_max, step, rtol, True)
+        if b is None:
+            return RowResult(row, None, "stable")
+        return RowResult(row, b.lambda_cr, b.kind, b.lambda_orientation, b.lambda_cr, b.mode_pair)
+    try:
+        design = design_for(row, calibration, system)
+    except ValueError as exc:
+        return RowResult(row, None, f"design failed: {exc}")
+    b = _boundary(pencil(system, stiffness_change=design.stiffness_change), lambda_max, step,
+                  rtol, True)
+    cl = closed_loop_boundary(system, design, lambda_max=lambda_max, step=2 * step).lambda_cr \
+        if full else None
+    if b is None:
+        return RowResult(row, math.inf, "stable", None, cl)
+    return RowResult(row, b.lambda_cr, b.kind, b.lambda_orientation, cl, b.mode_pair)
+
+
+@dataclass(frozen=True)
+class FitQuality:
+    """Agreement with the paper over rows that have a paper value.
+
+    Attributes
+    ----------
+    rows : number of rows compared.
+    median_abs_deviation, max_abs_deviation : of lambda / lambda_paper - 1.
+    objective : sum of squared log-ratios (capped at log 20 per row, failures included).
+    failed : rows whose design failed or had no finite boundary.
+    """
+
+    rows: int
+    median_abs_deviation: float
+    max_abs_deviation: float
+    objective: float
+    failed: int
+
+
+_CAP = math.log(20.0)
+
+
+def _log_residual(r: RowResult) -> float:
+    lam, lp = r.lambda_cr, r.row.lambda_paper
+    if lam is None or lp is None or not (0 < lam < math.inf):
+        return _CAP
+    return float(np.clip(math.log(lam / lp), -_CAP, _CAP))
+
+
+def fit_quality(results: Iterable[RowResult]) -> FitQuality:
+    """Median and max |deviation| and the least-squares objective."""
+    rs = [r for r in results if r.row.lambda_paper is not None]
+    res = np.array([_log_residual(r) for r in rs])
+    dev = np.abs(np.expm1(res))
+    failed = sum(1 for r in rs if not (r.lambda_cr is not None and 0 < r.lambda_cr < math.inf))
+    return FitQuality(len(rs), float(np.median(dev)), float(dev.max()),
+                      float(np.sum(res**2)), failed)
+
+
+@dataclass(frozen=True)
+class CalibrationFit:
+    """Result of :func:`calibrate`: the best calibration, its quality and the grid searched."""
+
+    calibration: Calibration
+    quality: FitQuality
+    grid_points: int
+    evaluations: int
+
+
+def calibration_objective(calibration: Calibration) -> float:
+    """sum log^2(lambda / lambda_paper) over :data:`CALIBRATION_ROWS` (stiffness-only)."""
+    rs = [compute_row(r, calibration, lambda_max=2000.0, step=10.0, full=False, rtol=1e-7)
+          for r in CALIBRATION_ROWS]
+    return fit_quality(rs).objective
+
+
+def calibrate(
+    lengths: Sequence[float],
+    thicknesses: Sequence[float],
+    rs: Sequence[float],
+    actuator_model: str = "patch",
+    *,
+    refine: bool = True,
+    progress: Callable[[], None] | None = None,
+) -> CalibrationFit:
+    """Least-squares fit of (l, t, r) to the 4-element Tables 1, 3 and 5.
+
+    Every grid point (lengths and thicknesses in metres) is evaluated; with ``refine`` the best
+    one is polished by Nelder-Mead in log(l, t, r).  ``progress`` is called once per grid point.
+    """
+    from scipy.optimize import minimize
+
+    if not (lengths and thicknesses and rs):
+        raise ValueError("lengths, thicknesses, rs: expected non-empty grids")
+    best: tuple[float, Calibration] | None = None
+    count = 0
+    for l in lengths:
+        for t in thicknesses:
+            for r in rs:
+                c = Calibration(float(l), float(t), float(r), actuator_model)
+                obj = calibration_objective(c)
+                count += 1
+                if progress is not None:
+                    progress()
+                if best is None or obj < best[0]:
+                    best = (obj, c)
+    c0 = best[1] if best is not None else Calibration(1.0, 1.0, 1.0)  # grids are non-empty
+    if refine:
+        def f(z: np.ndarray) -> float:
+            nonlocal count
+            count += 1
+            return calibration_objective(replace(c0, length=float(np.exp(z[0])),
+                                                 thickness=float(np.exp(z[1])),
+                                                 r=float(np.exp(z[2]))))
+
+        z0 = np.log([c0.length, c0.thickness, c0.r])
+        opt = minimize(f, z0, method="Nelder-Mead",
+                       options={"xatol": 1e-3, "fatol": 1e-4, "maxfev": 200})
+        if opt.fun < best[0]:
+            c0 = replace(c0, length=float(np.exp(opt.x[0])), thickness=float(np.exp(opt.x[1])),
+                         r=float(np.exp(opt.x[2])))
+    rs_best = [compute_row(r, c0, full=False) for r in CALIBRATION_ROWS]
+    return CalibrationFit(c0, fit_quality(rs_best), len(lengths) * len(thicknesses) * len(rs),
+                          count)
