@@ -221,3 +221,17 @@ def test_full_closed_loop_boundary_is_damped_by_g2():
     ev = np.linalg.eigvals(closed_loop_matrix(s, d, full.lambda_cr))
     assert np.max(ev.real / np.abs(ev)) == pytest.approx(GROWTH_RTOL, rel=1e-6)
     assert full.lambda_lower == 0.0
+
+
+def test_nondimensional_stiffness_change_keeps_the_boundary():
+    from panelflutter.control import nondimensional_stiffness_change
+
+    s = assemble_panel(PANEL, 4)
+    d = design_lqr(s, actuator_layout("ends", 4, "patch"), 400.0, 1e-5, 0.01)
+    nd = nondimensional_stiffness_change(s, d.stiffness_change)
+    b_si = flutter_boundary(pencil(s, stiffness_change=d.stiffness_change)).lambda_cr
+    b_nd = flutter_boundary(pencil(assemble(4), stiffness_change=nd)).lambda_cr
+    assert b_nd == pytest.approx(b_si, rel=1e-9)
+    # the uncontrolled stiffness itself maps onto the nondimensional one
+    np.testing.assert_allclose(nondimensional_stiffness_change(s, s.stiffness),
+                               assemble(4).stiffness, rtol=1e-12, atol=1e-9)

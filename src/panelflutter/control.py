@@ -43,6 +43,7 @@ import scipy.linalg as sla
 
 from panelflutter.assembly import PanelSystem
 from panelflutter.flutter import COMPLEX_RTOL
+from panelflutter.piezo import PiezoLayer, max_amplitude, voltages
 
 ACTUATOR_MODELS = ("joint", "patch")
 LAYOUTS = ("all", "interior", "ends")
@@ -558,3 +559,58 @@ def joint_loads(design: LQRDesign, displacement: np.ndarray) -> np.ndarray:
     if q.shape != (n,):
         raise ValueError(f"displacement: expected shape ({n},), got {q.shape}")
     return design.stiffness_change @ q
+
+
+def nondimensional_stiffness_change(
+    system: PanelSystem, stiffness_change: np.ndarray
+) -> np.ndarray:
+    """Delta K of a dimensional system expressed for the nondimensional one (``assemble(n)``).
+
+    With T = diag(a for w DOFs, 1 for theta DOFs) the DOFs are Q = T Q_nd and every stiffness
+    transforms as K_nd = (a / D) T K T (the element stiffness D / l^3 [12, 6 l; ...] becomes
+    [12, 6 l_nd; ...] / l_nd^3), so the pencils have the same Omega^2 and lambda_cr.
+    """
+    t = np.where(system.free_dofs % 2 == 0, system.length, 1.0)
+    return system.length / system.bending_rigidity * (t[:, None] * stiffness_change * t[None, :])
+
+
+@dataclass(frozen=True, eq=False)
+class ModeVoltages:
+    """Actuator demand for a mode shape of unit amplitude (Eqs. (4), (11), (15)).
+
+    Attributes
+    ----------
+    shape : the mode (system DOFs, SI), scaled so that max |w| over the joints is 1 m.
+    moments : control moments per unit width u = G1 Q [N m / m], one per input (complex
+        amplitudes of harmonic motion).
+    voltages : the piezo voltages of the inputs [V per m of amplitude].
+    max_amplitude : largest amplitude [m] with every |V| <= E_max t_p.
+    """
+
+    shape: np.ndarray
+    moments: np.ndarray
+    voltages: np.ndarray
+    max_amplitude: float
+
+
+def mode_voltages(
+    system: PanelSystem, design: LQRDesign, mode_shape: np.ndarray, layer: PiezoLayer,
+    panel_thickness: float,
+) -> ModeVoltages:
+    """Moments and voltages that the stiffness feedback needs for a given mode shape.
+
+    The shape (e.g. the flutter mode of the controlled panel) is scaled to a peak deflection of
+    1 m, u = G1 Q gives the moments (Eq. (11); the paper's Eq. (15) is the same as loads, Delta K
+    Q = -Bu u) and V = u / (m / V) the voltages (Eq. (4) without the piezo stiffness term, see
+    :mod:`panelflutter.piezo`).  With ``joint`` actuators each joint moment is idealised as the
+    output of its own layer pair.
+    """
+    phi = np.asarray(mode_shape)
+    w = np.abs(phi[system.free_dofs % 2 == 0])
+    peak = float(w.max()) if w.size else 0.0
+    if peak == 0:
+        raise ValueError("mode_shape: expected a shape with a nonzero deflection")
+    phi = phi / peak
+    u = control_moments(design, phi)
+    v = voltages(u, layer, panel_thickness)
+    return ModeVoltages(phi, u, v, max_amplitude(v, layer))

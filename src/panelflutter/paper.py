@@ -26,14 +26,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from panelflutter.assembly import PanelSystem, assemble_panel
+from panelflutter.assembly import PanelSystem, assemble, assemble_panel
 from panelflutter.control import (
     LQRDesign,
     actuator_layout,
     closed_loop_boundary,
     design_lqr,
+    nondimensional_stiffness_change,
 )
-from panelflutter.eigen import pencil
+from panelflutter.eigen import Pencil, Sweep, pencil, solve, sweep
+from panelflutter.elements import hermite_shape_functions
 from panelflutter.flutter import FlutterBoundary, NoInstabilityError, flutter_boundary
 from panelflutter.model import Material, Panel
 from panelflutter.piezo import PiezoLayer
@@ -323,9 +325,122 @@ def calibrate(
         z0 = np.log([c0.length, c0.thickness, c0.r])
         opt = minimize(f, z0, method="Nelder-Mead",
                        options={"xatol": 1e-3, "fatol": 1e-4, "maxfev": 200})
-        if opt.fun < best[0]:
+        if opt.fun < calibration_objective(c0):
             c0 = replace(c0, length=float(np.exp(opt.x[0])), thickness=float(np.exp(opt.x[1])),
                          r=float(np.exp(opt.x[2])))
     rs_best = [compute_row(r, c0, full=False) for r in CALIBRATION_ROWS]
     return CalibrationFit(c0, fit_quality(rs_best), len(lengths) * len(thicknesses) * len(rs),
                           count)
+
+
+# --- figures and mode-shape tables: which cases, and their data -------------------------------
+
+@dataclass(frozen=True)
+class FigureCase:
+    """A figure of the paper: ``kind`` is ``"angle"`` (curves for ``rows``) or ``"eigenvalues"``."""
+
+    name: str
+    kind: str
+    title: str
+    rows: tuple[PaperRow, ...]
+
+
+def _table_rows(table: int, elements: int = 4) -> tuple[PaperRow, ...]:
+    return tuple(r for r in PAPER_ROWS if r.table == table and r.elements == elements)
+
+
+def _find(layout: str, a_c: float, q: float, elements: int = 4) -> PaperRow:
+    for r in PAPER_ROWS:
+        if (r.layout, r.design_pressure, r.q, r.elements) == (layout, a_c, q, elements):
+            return r
+    raise ValueError(f"no paper row {layout}, A_c = {a_c}, q = {q}, N = {elements}")
+
+
+_UNCONTROLLED = PaperRow(0, "uncontrolled", 4, None, None, 343.0)
+
+FIGURES: tuple[FigureCase, ...] = (
+    FigureCase("fig3a", "eigenvalues", "Fig. 3a: coalescence of eigenvalues (uncontrolled)",
+               (_UNCONTROLLED,)),
+    FigureCase("fig3b", "angle", "Fig. 3b: eigenvector orientation (uncontrolled)",
+               (_UNCONTROLLED,)),
+    FigureCase("fig4", "angle", "Fig. 4: angle, moments on all four elements", _table_rows(1)),
+    FigureCase("fig5", "eigenvalues", "Fig. 5: eigenvalues, q = 1e-4, A_c = 400, all elements",
+               (_find("all", 400.0, 1e-4),)),
+    FigureCase("fig6", "angle", "Fig. 6: angle, moments on the two interior elements",
+               _table_rows(3)),
+    FigureCase("fig7", "eigenvalues", "Fig. 7: eigenvalues, q = 1e-4, A_c = 400, interior",
+               (_find("interior", 400.0, 1e-4),)),
+    FigureCase("fig8", "angle", "Fig. 8: angle, moments on the two end elements",
+               _table_rows(5)),
+    FigureCase("fig9", "eigenvalues", "Fig. 9: eigenvalues, q = 1e-5, A_c = 400, end elements",
+               (_find("ends", 400.0, 1e-5),)),
+    FigureCase("fig10", "angle", "Fig. 10: angle, moments on all six elements", _table_rows(7, 6)),
+    FigureCase("fig11", "angle", "Fig. 11: angle, moments on all eight elements",
+               _table_rows(7, 8)),
+)
+
+
+@dataclass(frozen=True)
+class ModeShapeCase:
+    """A mode-shape table (Tables 2, 4, 6): modes 1-3, uncontrolled vs controlled, at lambdas."""
+
+    name: str
+    title: str
+    row: PaperRow
+    lambdas: tuple[float, ...]
+
+
+MODE_SHAPE_TABLES: tuple[ModeShapeCase, ...] = (
+    ModeShapeCase("table2", "Table 2: mode shapes, q = 1e-4, A_c = 400, all four elements",
+                  _find("all", 400.0, 1e-4), (0.0, 200.0, 350.0, 500.0, 600.0)),
+    ModeShapeCase("table4", "Table 4: mode shapes, q = 1e-4, A_c = 400, two interior elements",
+                  _find("interior", 400.0, 1e-4), (0.0, 150.0, 350.0, 400.0, 450.0)),
+    ModeShapeCase("table6", "Table 6: mode shapes, q = 1e-5, A_c = 400, two end elements",
+                  _find("ends", 400.0, 1e-5), (0.0, 150.0, 350.0, 400.0, 450.0)),
+)
+
+
+def row_pencil(row: PaperRow, calibration: Calibration = DEFAULT_CALIBRATION) -> Pencil:
+    """The pencil of a row in the nondimensional DOFs (w / a, theta), Delta K included.
+
+    Eigenvalues (Omega^2) and boundaries equal those of the SI system; eigenvectors are in the
+    nondimensional DOFs, so the angles of Eqs. (7)-(8) do not depend on the unit of w.
+    """
+    system = paper_system(calibration, row.elements)
+    nd = assemble(row.elements, system.bc)
+    if row.layout == "uncontrolled":
+        return pencil(nd)
+    d = design_for(row, calibration, system)
+    return pencil(nd, stiffness_change=nondimensional_stiffness_change(system, d.stiffness_change))
+
+
+def row_sweep(
+    row: PaperRow, lambdas: Sequence[float] | np.ndarray,
+    calibration: Calibration = DEFAULT_CALIBRATION,
+) -> Sweep:
+    """Tracked eigenvalues and the angle between modes 1 and 2 along ``lambdas``."""
+    return sweep(row_pencil(row, calibration), lambdas)
+
+
+def mode_shapes(
+    p: Pencil, lam: float, n_elements: int, bc: str = "ss", modes: int = 3, points: int = 8
+) -> tuple[np.ndarray, np.ndarray]:
+    """Deflections w(x) of the lowest ``modes`` at ``lam`` (Hermite interpolation).
+
+    Returns ``(x, w)`` with x / a of shape (P,) and w of shape (modes, P), each mode's real part
+    (after the phase normalisation of :func:`panelflutter.eigen.solve`) scaled to max |w| = 1.
+    """
+    system = assemble(n_elements, bc)
+    sol = solve(p, lam)
+    le = 1.0 / n_elements
+    xi = np.linspace(0.0, 1.0, points)
+    shape, _ = hermite_shape_functions(xi, le)
+    xs, ws = [], []
+    full = system.full_vector(sol.vectors[:, :modes].T)  # (modes, 2 (N + 1))
+    for e in range(n_elements):
+        xs.append(e * le + xi * le)
+        ws.append(full[:, 2 * e:2 * e + 4] @ shape.T)
+    x = np.concatenate(xs)
+    w = np.concatenate(ws, axis=1).real
+    w = w / np.maximum(np.abs(w).max(axis=1, keepdims=True), 1e-300)
+    return x, w

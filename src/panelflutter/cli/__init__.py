@@ -11,7 +11,9 @@ import sys
 import click
 
 from panelflutter import __version__
+from panelflutter.cli.control import control_command
 from panelflutter.cli.core import boundary, sweep_command
+from panelflutter.cli.paper import paper_command
 from panelflutter.flutter import NoInstabilityError
 
 
@@ -23,6 +25,8 @@ def cli() -> None:
 
 cli.add_command(boundary)
 cli.add_command(sweep_command)
+cli.add_command(control_command)
+cli.add_command(paper_command)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,106 @@
+"""``panelflutter control``: one LQR design on the paper's calibrated panel, and its boundaries."""
+
+from __future__ import annotations
+
+import math
+
+import click
+
+from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
+from panelflutter.control import ACTUATOR_MODELS, actuator_layout, closed_loop_boundary, design_lqr
+from panelflutter.control import mode_voltages as _mode_voltages
+from panelflutter.eigen import pencil, solve
+from panelflutter.flutter import NoInstabilityError, flutter_boundary
+from panelflutter.model import BoundaryConditions, Panel
+from panelflutter.paper import DEFAULT_CALIBRATION, PAPER_MATERIAL, PAPER_PIEZO
+from panelflutter.piezo import moment_per_volt
+
+
+@click.command("control")
+@elements_option()
+@click.option("--layout", required=True,
+              help="Actuated elements: all, interior, ends, or a list such as 1,4.")
+@click.option("--ac", "a_c", type=FiniteFloat(), required=True,
+              help="Design pressure A_c of the LQR (lambda of the design model).")
+@click.option("--q", "q", type=FiniteFloat(0.0, strict=True), required=True,
+              help="State weight, Q = q I (paper's inch-lbf units).")
+@click.option("--r", "r", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.r,
+              show_default=True, help="Control weight, R = r I (calibrated default).")
+@click.option("--actuator-model", type=click.Choice(ACTUATOR_MODELS), default="patch",
+              show_default=True, help="joint: a moment per joint; patch: one per piezo patch.")
+@bc_option
+@click.option("--length", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.length,
+              show_default=True, help="Panel length l [m] (calibrated default).")
+@click.option("--thickness", type=FiniteFloat(0.0, strict=True),
+              default=DEFAULT_CALIBRATION.thickness, show_default=True,
+              help="Panel thickness t [m] (calibrated default).")
+@click.option("--lambda-max", type=FiniteFloat(0.0, strict=True), default=5000.0,
+              show_default=True, help="Search limit for the boundaries.")
+@json_option
+def control_command(
+    elements: int, layout: str, a_c: float, q: float, r: float, actuator_model: str, bc: str,
+    length: float, thickness: float, lambda_max: float, as_json: bool,
+) -> None:
+    """LQR control with piezo moments: controlled, full closed-loop and uncontrolled boundaries."""
+    from panelflutter.assembly import assemble_panel
+
+    panel = Panel(length, thickness, PAPER_MATERIAL, BoundaryConditions.parse(bc))
+    system = assemble_panel(panel, elements)
+    lay = actuator_layout(layout, elements, actuator_model)
+    design = design_lqr(system, lay, a_c, q, r)
+    step = lambda_max / 1000
+    try:
+        unc = flutter_boundary(pencil(system), lambda_max=lambda_max, step=step).lambda_cr
+    except NoInstabilityError:
+        unc = None
+    p = pencil(system, stiffness_change=design.stiffness_change)
+    try:
+        b = flutter_boundary(p, lambda_max=lambda_max, step=step)
+        lam_cr, lam_or, mode = b.lambda_cr, b.lambda_orientation, b.mode_pair[0]
+        kind: str = b.kind
+    except NoInstabilityError:
+        lam_cr, kind, lam_or, mode = None, "stable", None, 1
+    full = closed_loop_boundary(system, design, lambda_max=lambda_max, step=2 * step)
+    shape = solve(p, lam_cr if lam_cr is not None else max(a_c, 0.0)).vectors[:, mode - 1]
+    mv = _mode_voltages(system, design, shape, PAPER_PIEZO, thickness)
+    out = {
+        "lambda_cr": lam_cr,
+        "kind": kind,
+        "lambda_orientation": lam_or,
+        "lambda_cr_full": full.lambda_cr,
+        "lambda_lower_full": full.lambda_lower,
+        "lambda_cr_uncontrolled": unc,
+        "voltages_per_unit_amplitude": [abs(complex(v)) for v in mv.voltages],
+        "max_amplitude_within_limits": mv.max_amplitude if math.isfinite(mv.max_amplitude)
+        else None,
+        "amplitude_unit": "m (peak deflection of the controlled flutter mode)",
+        "moment_per_volt": moment_per_volt(PAPER_PIEZO, thickness),
+        "max_voltage": PAPER_PIEZO.max_voltage,
+        "elements": elements,
+        "layout": layout,
+        "actuated_elements": list(lay.elements),
+        "ac": a_c,
+        "q": q,
+        "r": r,
+        "actuator_model": actuator_model,
+        "bc": bc,
+        "length": length,
+        "thickness": thickness,
+        "excluded_modes": list(design.excluded_modes),
+        "riccati_residual": design.residual,
+    }
+    if as_json:
+        echo_json(out)
+        return
+
+    def fmt(x: float | None) -> str:
+        return "none up to lambda_max" if x is None else f"{x:.6g}"
+
+    click.echo(f"uncontrolled:        lambda_cr = {fmt(unc)}")
+    click.echo(f"controlled (dK only): lambda_cr = {fmt(lam_cr)} ({kind})")
+    click.echo(f"full closed loop:    lambda_cr = {fmt(full.lambda_cr)}"
+               + (f" (unstable below {full.lambda_lower:.6g})" if full.lambda_lower > 0 else ""))
+    volts = ", ".join(f"{abs(complex(v)):.4g}" for v in mv.voltages)
+    click.echo(f"voltages per metre of amplitude: {volts} V/m")
+    click.echo(f"largest amplitude within |V| <= {PAPER_PIEZO.max_voltage:g} V: "
+               f"{mv.max_amplitude:.4g} m")

@@ -1,0 +1,48 @@
+"""``panelflutter paper``: the paper's study reproduced end to end (the package's main job)."""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from panelflutter.cli.options import echo_json, json_option
+
+
+@click.command("paper")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              default="panelflutter-paper", show_default=True,
+              help="Folder for tables.json, tables.md, the figures and report.html.")
+@click.option("--actuator-model", type=click.Choice(("patch", "joint")), default="patch",
+              show_default=True,
+              help="patch: the default calibration; joint: the best joint-moment calibration.")
+@json_option
+def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
+    """Reproduce Tables 1-7 and Figs. 3-11 of Sebastijanovic, Ma & Yang (AIAA)."""
+    from tqdm import tqdm
+
+    from panelflutter.paper import DEFAULT_CALIBRATION, JOINT_CALIBRATION
+    from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
+
+    calibration = DEFAULT_CALIBRATION if actuator_model == "patch" else JOINT_CALIBRATION
+    bar = tqdm(total=progress_steps() + 1, desc="panelflutter paper", unit="step",
+               disable=not sys.stderr.isatty(), leave=False)
+
+    def step(what: str) -> None:
+        bar.set_postfix_str(what)
+        bar.update()
+
+    with bar:
+        rep = reproduce(calibration, step)
+        files = write_reproduction(rep, out_dir)
+        bar.update()
+    q = rep.quality
+    if as_json:
+        echo_json({"out": out_dir, "files": [str(f) for f in files],
+                   "calibration": calibration.as_dict(),
+                   "median_abs_deviation": q.median_abs_deviation,
+                   "max_abs_deviation": q.max_abs_deviation, "rows": q.rows})
+        return
+    click.echo(f"wrote {len(files)} files to {out_dir}/ (open {out_dir}/report.html)")
+    click.echo(f"4-element Tables 1, 3, 5: median |deviation| {100 * q.median_abs_deviation:.1f}%,"
+               f" max {100 * q.max_abs_deviation:.1f}% over {q.rows} rows")
