@@ -1,0 +1,75 @@
+"""``panelflutter control`` and ``panelflutter paper``, run in-process."""
+
+import json
+import re
+
+import pytest
+
+from panelflutter.cli import main
+
+CONTROL_KEYS = {"lambda_cr", "lambda_cr_full", "lambda_cr_uncontrolled",
+                "voltages_per_unit_amplitude", "max_amplitude_within_limits",
+                "elements", "layout", "ac", "q", "r", "actuator_model"}
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("model", ["joint", "patch"])
+@pytest.mark.parametrize(("layout", "n_inputs"), [("all", (5, 4)), ("interior", (3, 2)),
+                                                  ("ends", (4, 2)), ("1,3", (4, 2))])
+def test_control_json_every_layout_and_model(capsys, model, layout, n_inputs):
+    code, out, err = run(capsys, "control", "--elements", "4", "--layout", layout, "--ac", "400",
+                         "--q", "1e-5", "--actuator-model", model, "--lambda-max", "2000",
+                         "--json")
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert CONTROL_KEYS <= data.keys()
+    assert data["layout"] == layout and data["actuator_model"] == model and data["q"] == 1e-5
+    assert data["lambda_cr_uncontrolled"] == pytest.approx(342.347255, rel=1e-6)
+    assert data["lambda_cr"] > data["lambda_cr_uncontrolled"]  # A_c = 400 raises the boundary
+    volts = data["voltages_per_unit_amplitude"]
+    assert len(volts) == n_inputs[0 if model == "joint" else 1] and max(volts) > 0
+    # the amplitude limit is the one where the largest voltage reaches E_max t_p = 250 V
+    assert data["max_amplitude_within_limits"] * max(volts) == pytest.approx(250.0, rel=1e-9)
+
+
+def test_control_text_and_errors(capsys):
+    code, out, _ = run(capsys, "control", "-n", "6", "--layout", "all", "--ac", "0", "--q",
+                       "0.1", "--lambda-max", "2000")
+    assert code == 0 and "controlled (dK only): lambda_cr =" in out and "V/m" in out
+    code, _, err = run(capsys, "control", "-n", "4", "--layout", "7", "--ac", "0", "--q", "1")
+    assert code == 2 and "outside 1..4" in err and "Traceback" not in err
+    code, _, err = run(capsys, "control", "-n", "4", "--layout", "all", "--ac", "0", "--q", "0")
+    assert code == 2 and "--q" in err
+
+
+def test_paper_writes_every_file(capsys, tmp_path):
+    out_dir = tmp_path / "paper"
+    code, out, err = run(capsys, "paper", "--out", str(out_dir), "--json")
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["median_abs_deviation"] <= 0.15 and summary["rows"] == 18
+    names = {p.name for p in out_dir.iterdir()}
+    figs = {f"fig{k}.png" for k in ("3a", "3b", 4, 5, 6, 7, 8, 9, 10, 11)}
+    shapes = {f"table{k}-mode-shapes.png" for k in (2, 4, 6)}
+    assert names == {"tables.json", "tables.md", "report.html"} | figs | shapes
+    for name in figs | shapes:
+        assert (out_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    tables = json.loads((out_dir / "tables.json").read_text())
+    assert {"length_m", "thickness_m", "r", "median_abs_deviation"} <= tables["calibration"].keys()
+    rows = tables["rows"]
+    assert {"table", "layout", "elements", "A_c", "q", "lambda_paper", "lambda"} <= rows[0].keys()
+    assert {r["table"] for r in rows} == {1, 3, 5, 7}
+    t7 = [r for r in rows if r["table"] == 7 and r["elements"] in (6, 8) and r["A_c"] is not None]
+    assert len(t7) == 14 and all(r["lambda_paper"] is None and r["lambda"] > 0 for r in t7)
+    md = (out_dir / "tables.md").read_text()
+    assert "## Table 7" in md and "withheld" in md
+    page = (out_dir / "report.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and page.rstrip().endswith("</html>")
+    # self-contained: every image is embedded, nothing is fetched
+    assert len(re.findall(r'src="data:image/png;base64,', page)) == len(figs | shapes)
+    assert not re.search(r'(src|href)="(?!data:)', page)
