@@ -235,3 +235,14 @@ def test_nondimensional_stiffness_change_keeps_the_boundary():
     # the uncontrolled stiffness itself maps onto the nondimensional one
     np.testing.assert_allclose(nondimensional_stiffness_change(s, s.stiffness),
                                assemble(4).stiffness, rtol=1e-12, atol=1e-9)
+
+
+def test_hamiltonian_fallback_matches_scipy():
+    from panelflutter.control import _care_residual, _hamiltonian_are
+
+    s = assemble(3, "ss")
+    f, b = design_model(s, input_matrix(s, actuator_layout("all", 3)), 100.0)
+    p_ref, _, _ = lqr(f, b, 2.0, 0.5)
+    p = _hamiltonian_are(f, b, 2.0, 0.5)
+    np.testing.assert_allclose(p, p_ref, rtol=1e-7, atol=1e-9 * np.abs(p_ref).max())
+    assert _care_residual(f, b, p, 2.0, 0.5) < 1e-10

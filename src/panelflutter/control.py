@@ -259,12 +259,42 @@ def lqr(
     try:
         p = sla.solve_continuous_are(f, b, qm, rm)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ValueError(f"the Riccati equation has no stabilising solution ({exc})") from None
+        # the ordered Schur form can fail for widely spread, lightly controlled modes; the
+        # stable invariant subspace from the eigenvectors of the Hamiltonian often still works
+        p = _hamiltonian_are(f, b, q, r)
+        if p is None or _care_residual(f, b, p, q, r) > CARE_FALLBACK_RTOL:
+            raise ValueError(
+                f"the Riccati equation has no stabilising solution ({exc})") from None
     p = 0.5 * (p + p.T)
     g = -(b.T @ p) / r
+    return p, g, _care_residual(f, b, p, q, r)
+
+
+#: A Riccati solution from the Hamiltonian eigenvectors is accepted below this residual.
+CARE_FALLBACK_RTOL = 1e-8
+
+
+def _care_residual(f: np.ndarray, b: np.ndarray, p: np.ndarray, q: float, r: float) -> float:
+    qm = q * np.eye(f.shape[0])
     terms = (f.T @ p, p @ f, -(p @ b) @ (b.T @ p) / r, qm)
-    scale = sum(np.linalg.norm(x) for x in terms)
-    return p, g, float(np.linalg.norm(sum(terms)) / scale)
+    total = terms[0] + terms[1] + terms[2] + terms[3]
+    return float(np.linalg.norm(total) / sum(np.linalg.norm(x) for x in terms))
+
+
+def _hamiltonian_are(f: np.ndarray, b: np.ndarray, q: float, r: float) -> np.ndarray | None:
+    """P = X2 X1^-1 from the stable eigenvectors [X1; X2] of the Hamiltonian matrix."""
+    n = f.shape[0]
+    h = np.block([[f, -(b @ b.T) / r], [-q * np.eye(n), -f.T]])
+    w, v = np.linalg.eig(h)
+    stable = np.flatnonzero(w.real < 0)
+    if stable.size != n:
+        return None
+    x1, x2 = v[:n, stable], v[n:, stable]
+    try:
+        p = np.linalg.solve(x1.T, x2.T).T
+    except np.linalg.LinAlgError:
+        return None
+    return np.real(p)
 
 
 def design_model(
