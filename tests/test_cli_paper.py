@@ -61,6 +61,9 @@ def test_paper_writes_every_file(capsys, tmp_path):
         assert (out_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     tables = json.loads((out_dir / "tables.json").read_text())
     assert {"length_m", "thickness_m", "r", "median_abs_deviation"} <= tables["calibration"].keys()
+    # every qualitative finding of the paper holds for the default calibration
+    assert len(tables["findings"]) == 6
+    assert all(f["holds"] for f in tables["findings"]), tables["findings"]
     rows = tables["rows"]
     assert {"table", "layout", "elements", "A_c", "q", "lambda_paper", "lambda"} <= rows[0].keys()
     assert {r["table"] for r in rows} == {1, 3, 5, 7}

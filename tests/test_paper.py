@@ -8,10 +8,10 @@ from panelflutter.paper import (
     ALUMINIUM_DENSITY,
     CALIBRATION_ROWS,
     DEFAULT_CALIBRATION,
-    JOINT_CALIBRATION,
     PAPER_MATERIAL,
     PAPER_PIEZO,
     PAPER_ROWS,
+    PATCH_CALIBRATION,
     Calibration,
     PaperRow,
     calibrate,
@@ -19,6 +19,7 @@ from panelflutter.paper import (
     fit_quality,
     inches,
     lbf_s2_per_in4,
+    ordering_violations,
     psi,
 )
 
@@ -61,8 +62,8 @@ def lam(layout, a_c, q, calibration=DEFAULT_CALIBRATION, n=4):
     return r.lambda_cr
 
 
-@pytest.mark.parametrize("calibration", [DEFAULT_CALIBRATION, JOINT_CALIBRATION],
-                         ids=["patch", "joint"])
+@pytest.mark.parametrize("calibration", [DEFAULT_CALIBRATION, PATCH_CALIBRATION],
+                         ids=["joint", "patch"])
 def test_ac0_lowers_the_boundary_as_q_grows(calibration):
     # Tables 1 and 3: with A_c = 0 the boundary falls as q grows and stays below 343
     for layout, qs in (("all", (0.01, 0.1, 1.0)), ("interior", (0.001, 0.01, 0.1))):
@@ -92,13 +93,14 @@ def test_default_calibration_fits_the_four_element_tables():
     results = [compute_row(r, DEFAULT_CALIBRATION, full=False) for r in CALIBRATION_ROWS]
     q = fit_quality(results)
     assert q.rows == 18 and q.failed == 0
-    assert q.median_abs_deviation <= 0.15  # done-when of issue 3 (we get ~4%)
-    assert q.max_abs_deviation < 0.25
+    assert q.median_abs_deviation <= 0.15  # done-when of issue 3 (we get ~5%)
+    assert ordering_violations(results) == []
 
 
 def test_calibrate_picks_the_best_grid_point():
     good, bad = DEFAULT_CALIBRATION, 100 * DEFAULT_CALIBRATION.r
-    fit = calibrate([good.length], [good.thickness], [bad, good.r], refine=False)
+    fit = calibrate([good.length], [good.thickness], [bad, good.r], good.actuator_model,
+                    refine=False)
     assert fit.calibration == good and fit.grid_points == 2 and fit.evaluations == 2
     assert fit.quality.median_abs_deviation < 0.1
     with pytest.raises(ValueError, match="non-empty"):

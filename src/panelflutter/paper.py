@@ -9,13 +9,14 @@ dimensional frequencies by a factor of ~10 and so enters the LQR design (the vel
 are 10 times smaller for the same motion); the calibration absorbs it (see below).
 
 Calibration.  The paper does not give the panel length l, the thickness t or the control weight
-r (R = r I).  They are fitted by least squares over a small grid (then refined by Nelder-Mead
-in log space) to the 18 controlled 4-element flutter speeds of Tables 1, 3 and 5, minimising
-sum log^2(lambda / lambda_paper); a row whose design fails or is unstable at lambda = 0 counts
-as a factor of 20.  Only l and the combination r t^4 (the weight of the rotation rates) are well
-determined: along r t^4 = const the fit hardly changes, so t is kept at a plausible thickness.
+r (R = r I).  They are fitted by least squares over a small grid (then refined by Nelder-Mead in
+log space) to the 18 controlled 4-element flutter speeds of Tables 1, 3 and 5, minimising
+sum log^2(lambda / lambda_paper) plus a penalty for every pair of rows (same table, layout and
+A_c) ordered unlike the paper along q (:func:`calibration_objective`); a row whose design fails
+or is unstable at lambda = 0 counts as a factor of 20.  Only l and the combination r t^4 (the
+weight of the rotation rates) are well determined: along r t^4 = const the fit hardly changes.
 The 6- and 8-element values of Table 7 are withheld in the shared copy of the paper and are not
-used; their rows are computed from the same calibration.
+used; their rows are computed from the same calibration.  The README reports the fit.
 """
 
 from __future__ import annotations
@@ -84,7 +85,7 @@ class Calibration:
     length: float
     thickness: float
     r: float
-    actuator_model: str = "patch"
+    actuator_model: str = "joint"
 
     def panel(self) -> Panel:
         """The simply supported panel of the paper's material."""
@@ -98,10 +99,15 @@ class Calibration:
                 "r": self.r, "actuator_model": self.actuator_model}
 
 
-#: The fitted defaults (see :func:`calibrate` and the README): patch actuators.
-DEFAULT_CALIBRATION = Calibration(inches(4.27), inches(0.0306), 0.147, "patch")
-#: The best fit with joint actuators, for the README's comparison.
-JOINT_CALIBRATION = Calibration(inches(2.91), inches(0.0637), 0.01005, "joint")
+#: The fitted defaults (see :func:`calibrate` and the README): joint-moment actuators, the
+#: paper's own model (Eq. (15), Fig. 2b).
+#: Fit: grid l = 2.5 ... 3.8 in x r = 0.8 ... 3.2 at t = 0.0202 in, then Nelder-Mead (l = 4.273 in,
+#: t = 0.0184 in, r = 1.412), then moved along the valley r t^4 = const to t = 0.05 in.
+DEFAULT_CALIBRATION = Calibration(inches(4.273), inches(0.05), 0.02595, "joint")
+#: The best fit with patch actuators (one input per piezo patch), for the comparison.
+#: Fit: grid l = 2.5 ... 3.5 in x r = 0.15 ... 0.5 at t = 0.0306 in (l = 3.5 in, r = 0.191),
+#: moved along r t^4 = const to t = 0.05 in.
+PATCH_CALIBRATION = Calibration(inches(3.5), inches(0.05), 0.0268, "patch")
 
 
 @dataclass(frozen=True)
@@ -276,18 +282,45 @@ class CalibrationFit:
     evaluations: int
 
 
+def ordering_violations(results: Sequence[RowResult]) -> list[tuple[PaperRow, PaperRow]]:
+    """Pairs of rows (same table, layout and A_c, consecutive q) ordered unlike the paper."""
+    out = []
+    groups: dict[tuple[int, str, float | None], list[RowResult]] = {}
+    for r in results:
+        if r.row.q is not None and r.row.lambda_paper is not None:
+            groups.setdefault((r.row.table, r.row.layout, r.row.design_pressure), []).append(r)
+    for rows in groups.values():
+        rows.sort(key=lambda r: r.row.q or 0.0)
+        for a, b in zip(rows, rows[1:], strict=False):
+            paper = (b.row.lambda_paper or 0.0) - (a.row.lambda_paper or 0.0)
+            ours = (b.lambda_cr or 0.0) - (a.lambda_cr or 0.0)
+            if paper * ours <= 0:
+                out.append((a.row, b.row))
+    return out
+
+
+#: Penalty per pair of rows ordered unlike the paper: as much as a factor-2 miss of one row.
+ORDERING_PENALTY = math.log(2.0) ** 2
+
+
 def calibration_objective(calibration: Calibration) -> float:
-    """sum log^2(lambda / lambda_paper) over :data:`CALIBRATION_ROWS` (stiffness-only)."""
+    """The fit's objective over :data:`CALIBRATION_ROWS` (stiffness-only boundaries).
+
+    sum log^2(lambda / lambda_paper), plus :data:`ORDERING_PENALTY` for every pair of rows of a
+    table (same layout and A_c, consecutive q) whose order differs from the paper's: the trends
+    with q are the paper's main findings, and near the limit of a controller the boundary is
+    steep in q, so a fit on the values alone may land on the wrong side of the peak.
+    """
     rs = [compute_row(r, calibration, lambda_max=2000.0, step=10.0, full=False, rtol=1e-7)
           for r in CALIBRATION_ROWS]
-    return fit_quality(rs).objective
+    return fit_quality(rs).objective + ORDERING_PENALTY * len(ordering_violations(rs))
 
 
 def calibrate(
     lengths: Sequence[float],
     thicknesses: Sequence[float],
     rs: Sequence[float],
-    actuator_model: str = "patch",
+    actuator_model: str = "joint",
     *,
     refine: bool = True,
     progress: Callable[[], None] | None = None,
@@ -444,3 +477,72 @@ def mode_shapes(
     w = np.concatenate(ws, axis=1).real
     w = w / np.maximum(np.abs(w).max(axis=1, keepdims=True), 1e-300)
     return x, w
+
+
+# --- the paper's qualitative findings, checked on computed values ------------------------------
+
+@dataclass(frozen=True)
+class Finding:
+    """One qualitative statement of the paper and whether our values bear it out."""
+
+    statement: str
+    holds: bool
+    detail: str
+
+
+def _lam(results: Sequence[RowResult], layout: str, a_c: float, q: float, n: int = 4) -> float:
+    for r in results:
+        row = r.row
+        if (row.layout, row.design_pressure, row.q, row.elements) == (layout, a_c, q, n):
+            return -1.0 if r.lambda_cr is None else r.lambda_cr
+    raise ValueError(f"no result for {layout}, A_c = {a_c}, q = {q}, N = {n}")
+
+
+def qualitative_findings(
+    results: Sequence[RowResult], calibration: Calibration = DEFAULT_CALIBRATION
+) -> tuple[Finding, ...]:
+    """Check the findings of sections IV-V on ``results`` (all of :data:`PAPER_ROWS`).
+
+    The "limit" of the boundary's rise with q is checked with one extra design per layout at
+    q = 1 (far past the tabulated weights).
+    """
+    unc = {n: _lam(results, "uncontrolled", None, None, n) for n in (4, 6, 8)}  # type: ignore[arg-type]
+    out = []
+    ok = all(340 < unc[n] < 346 for n in unc)
+    out.append(Finding("uncontrolled boundary ~343 for 4, 6 and 8 elements", ok,
+                       ", ".join(f"N = {n}: {v:.2f}" for n, v in unc.items())))
+    ac0 = [(lay, [_lam(results, lay, 0.0, q) for q in qs]) for lay, qs in
+           (("all", (0.01, 0.1, 1.0)), ("interior", (0.001, 0.01)))]
+    ok = all(v == sorted(v, reverse=True) and v[0] < unc[4] for _, v in ac0)
+    out.append(Finding("A_c = 0: the boundary falls as q grows and stays below the uncontrolled "
+                       "one (Tables 1, 3)", ok,
+                       "; ".join(f"{lay}: " + ", ".join(f"{x:.0f}" for x in v) for lay, v in ac0)))
+    rising, details = True, []
+    for lay, designs in (("all", ((300.0, (1e-5, 1e-4)), (400.0, (1e-5, 1e-4)))),
+                         ("interior", ((300.0, (1e-5, 1e-4)), (400.0, (1e-5, 1e-4)))),
+                         ("ends", ((300.0, (1e-3, 1e-2)), (400.0, (1e-6, 1e-5))))):
+        for a_c, qs in designs:
+            v = [_lam(results, lay, a_c, q) for q in qs]
+            top = compute_row(PaperRow(0, lay, 4, a_c, 1.0, None), calibration, full=False)
+            limit = -1.0 if top.lambda_cr is None else top.lambda_cr
+            rising &= v[0] > unc[4] and v == sorted(v) and limit < max(v)
+            details.append(f"{lay} A_c={a_c:g}: " + ", ".join(f"{x:.0f}" for x in v)
+                           + f", q=1: {limit:.0f}")
+    out.append(Finding("A_c = 300, 400: the boundary rises above 343 with q, up to a limit "
+                       "(Tables 1, 3, 5)", rising, "; ".join(details)))
+    pairs = [(a, q) for a in (300.0, 400.0) for q in (1e-5, 1e-4)]
+    beats = [(_lam(results, "all", a, q), _lam(results, "interior", a, q)) for a, q in pairs]
+    out.append(Finding("moments on all elements beat the two interior elements", all(
+        x > y for x, y in beats), ", ".join(f"{x:.0f} > {y:.0f}" for x, y in beats)))
+    ends = [r.lambda_cr or -1.0 for r in results
+            if r.row.table == 5 and r.row.layout == "ends"]
+    out.append(Finding("the two end elements only raise the boundary (Table 5)",
+                       all(x > unc[4] for x in ends), ", ".join(f"{x:.0f}" for x in ends)))
+    more, details = True, []
+    for a, q in pairs:
+        v = [_lam(results, "all", a, q, n) for n in (4, 6, 8)]
+        more &= v[0] < v[1] < v[2]
+        details.append(f"A_c={a:g}, q={q:g}: " + " < ".join(f"{x:.0f}" for x in v))
+    out.append(Finding("more elements (more controlled joints) raise the boundary further "
+                       "(Table 7, section V)", more, "; ".join(details)))
+    return tuple(out)

@@ -26,7 +26,8 @@ from panelflutter.piezo import moment_per_volt
               help="State weight, Q = q I (paper's inch-lbf units).")
 @click.option("--r", "r", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.r,
               show_default=True, help="Control weight, R = r I (calibrated default).")
-@click.option("--actuator-model", type=click.Choice(ACTUATOR_MODELS), default="patch",
+@click.option("--actuator-model", type=click.Choice(ACTUATOR_MODELS),
+              default=DEFAULT_CALIBRATION.actuator_model,
               show_default=True, help="joint: a moment per joint; patch: one per piezo patch.")
 @bc_option
 @click.option("--length", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.length,

@@ -13,18 +13,19 @@ from panelflutter.cli.options import echo_json, json_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
               default="panelflutter-paper", show_default=True,
               help="Folder for tables.json, tables.md, the figures and report.html.")
-@click.option("--actuator-model", type=click.Choice(("patch", "joint")), default="patch",
+@click.option("--actuator-model", type=click.Choice(("joint", "patch")), default="joint",
               show_default=True,
-              help="patch: the default calibration; joint: the best joint-moment calibration.")
+              help="joint: the paper's joint moments (default calibration); patch: one input "
+              "per piezo patch, with its own calibration.")
 @json_option
 def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     """Reproduce Tables 1-7 and Figs. 3-11 of Sebastijanovic, Ma & Yang (AIAA)."""
     from tqdm import tqdm
 
-    from panelflutter.paper import DEFAULT_CALIBRATION, JOINT_CALIBRATION
+    from panelflutter.paper import DEFAULT_CALIBRATION, PATCH_CALIBRATION
     from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
 
-    calibration = DEFAULT_CALIBRATION if actuator_model == "patch" else JOINT_CALIBRATION
+    calibration = DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
     bar = tqdm(total=progress_steps() + 1, desc="panelflutter paper", unit="step",
                disable=not sys.stderr.isatty(), leave=False)
 

@@ -22,12 +22,14 @@ from panelflutter.paper import (
     PAPER_ROWS,
     Calibration,
     FigureCase,
+    Finding,
     FitQuality,
     ModeShapeCase,
     RowResult,
     compute_row,
     fit_quality,
     mode_shapes,
+    qualitative_findings,
     row_pencil,
     row_sweep,
 )
@@ -42,6 +44,7 @@ class PaperReproduction:
     results: tuple[RowResult, ...]
     quality: FitQuality
     figures: dict[str, Any]
+    findings: tuple[Finding, ...] = ()
 
 
 def _label(r: RowResult) -> str:
@@ -125,12 +128,16 @@ def reproduce(
         if progress:
             progress(ms.name)
     fit_rows = [r for r in results if r.row in CALIBRATION_ROWS]
-    return PaperReproduction(calibration, tuple(results), fit_quality(fit_rows), figures)
+    findings = qualitative_findings(results, calibration)
+    if progress:
+        progress("findings")
+    return PaperReproduction(calibration, tuple(results), fit_quality(fit_rows), figures,
+                             findings)
 
 
 def progress_steps() -> int:
     """How many times :func:`reproduce` calls ``progress``."""
-    return len(PAPER_ROWS) + len(FIGURES) + len(MODE_SHAPE_TABLES)
+    return len(PAPER_ROWS) + len(FIGURES) + len(MODE_SHAPE_TABLES) + 1
 
 
 def _num(x: float | None) -> float | None:
@@ -161,7 +168,9 @@ def tables_json(rep: PaperReproduction) -> dict[str, Any]:
         "density_kg_m3": PAPER_MATERIAL.density,
         "density_over_aluminium": PAPER_MATERIAL.density / ALUMINIUM_DENSITY,
     }
-    return {"calibration": cal, "rows": rows}
+    findings = [{"statement": f.statement, "holds": f.holds, "detail": f.detail}
+                for f in rep.findings]
+    return {"calibration": cal, "findings": findings, "rows": rows}
 
 
 def _fmt(x: float | None, spec: str = ".1f") -> str:
@@ -183,7 +192,9 @@ def tables_markdown(rep: PaperReproduction) -> str:
            f"median |deviation| {100 * q.median_abs_deviation:.1f}%, max "
            f"{100 * q.max_abs_deviation:.1f}%.", "",
            "lambda: Delta K only (as the paper); full: closed loop with the velocity gain G2.",
-           ""]
+           "", "## The paper's qualitative findings", ""]
+    for f in rep.findings:
+        out.append(f"- {'yes' if f.holds else 'NO'}: {f.statement} ({f.detail})")
     table = None
     for r in rep.results:
         row = r.row
@@ -209,30 +220,42 @@ def _png(fig: Any) -> bytes:
     return buf.getvalue()
 
 
-DISCUSSION = """
+def discussion(rep: PaperReproduction) -> str:
+    """The report's discussion: where we agree with the paper, where we differ and why."""
+    c = rep.calibration
+    q = rep.quality
+    held = sum(f.holds for f in rep.findings)
+    model = ("<b>joint</b> (an independent moment at every joint touched by an actuated element, "
+             "the paper's Eq. (15) and Fig. 2b)" if c.actuator_model == "joint" else
+             "<b>patch</b> (one input per piezo patch: equal and opposite moments at its two "
+             "joints, what a uniform layer pair does; it cannot reach the highest FE mode at "
+             "A_c = 0 - equal rotations at every joint - which the design leaves out)")
+    return f"""
 <h2>Where we agree with the paper, and where we differ</h2>
 <ul>
-<li><b>Uncontrolled boundary.</b> lambda_cr = 342.35 (4 elements), 343.13 (6), 343.28 (8);
-the paper quotes 343 for all three.</li>
-<li><b>Qualitative findings, all reproduced.</b> For A_c = 0 the boundary falls as q grows and
-never exceeds the uncontrolled one; for A_c = 300 and 400 it rises with q, up to a limit beyond
-which K + Delta K is so nonsymmetric that modes coalesce at low lambda; moments on all elements
-beat the interior pair; the end pair only raises the boundary for the tabulated A_c &ge; 200.
-(With A_c = 0 the end pair lowers it too, a case the paper does not tabulate.)</li>
-<li><b>Numbers.</b> The paper gives no panel length, thickness or weight r; we fitted them to
-the 4-element Tables 1, 3 and 5 only. The paper's values are read off plots on a ~25-50 grid, so
-deviations of a few per cent are within reading error.  The 6- and 8-element rows of Table 7 are
-predictions from the same calibration; the paper's values are withheld in our copy.</li>
-<li><b>Eq. (14).</b> Delta K = M G1 is a sign slip (and with moment inputs not even dimensionally
-possible): we use Delta K = -Bu G1, which stiffens the panel as position feedback must.</li>
-<li><b>Actuator model.</b> The default is one input per piezo patch (equal and opposite moments
-at its two joints). It cannot reach the highest FE mode at A_c = 0 (equal rotations at every
-joint); the design leaves that mode out (Kalman decomposition).</li>
-<li><b>Velocity feedback.</b> The paper keeps only Delta K; with G2 as well (the full LQR
-loop) the boundary is usually a little higher for A_c &gt; 0 - see the column "full".</li>
+<li><b>Calibration.</b> The paper gives no panel length, thickness or weight r. They were fitted
+(least squares on log(lambda / lambda_paper) plus a penalty for every pair of rows ordered unlike
+the paper) to the 18 controlled 4-element rows of Tables 1, 3 and 5 only: median |deviation|
+{100 * q.median_abs_deviation:.1f}%, max {100 * q.max_abs_deviation:.0f}%. Only l and r t^4 are
+well determined. The paper's values are read off plots on a 25-50 grid, so a few per cent is
+within reading error. The 6- and 8-element rows of Table 7 are predictions from the same
+calibration (the paper's values are withheld in our copy).</li>
+<li><b>Actuators.</b> {model}.</li>
+<li><b>Qualitative findings.</b> {held} of {len(rep.findings)} checks hold (listed above).</li>
+<li><b>Uncontrolled boundary.</b> 342.35 (4 elements), 343.13 (6), 343.28 (8); the paper quotes
+343 for all three.</li>
+<li><b>Eq. (14).</b> Delta K = M G1 is a sign slip (with moment inputs it is not even
+dimensionally possible): we use Delta K = -Bu G1, which stiffens the panel as a position feedback
+must. "Eq. (4)" for lambda in section IV means Eq. (6), with L the panel length.</li>
+<li><b>Table 7.</b> Its caption ("two end elements") is misprinted: its 4-element column is
+Table 1, all elements controlled, and so are its 6- and 8-element columns.</li>
+<li><b>Velocity feedback.</b> The paper keeps only Delta K; the full LQR loop with G2 (column
+"full") is usually a little higher for A_c &gt; 0, and much higher for A_c = 0.</li>
 <li><b>Density.</b> rho = 0.025 lbf s^2/in^4 as printed is ~99x aluminium; it does not change
-lambda or Omega^2, only the dimensional frequencies (10x lower) and so the weight scale that
-the calibration of r absorbs.</li>
+lambda, Omega^2 or the mode shapes, only the dimensional frequencies (10x lower) and so the scale
+of the velocity states in the LQR cost, which the calibration of r absorbs.</li>
+<li><b>Units of q and r.</b> The weights are applied to the state in inches and radians and to
+the moments in lbf in / in (the paper's unit system); everything else is SI.</li>
 </ul>
 """
 
@@ -258,6 +281,8 @@ def report_html(rep: PaperReproduction, images: dict[str, bytes]) -> str:
                 body.append("<tr>" + "".join(f"<th>{x}</th>" for x in cells) + "</tr>")
             else:
                 body.append("<tr>" + "".join(f"<td>{x}</td>" for x in cells) + "</tr>")
+        elif line.startswith("- "):
+            body.append(f"<p>&bull; {html.escape(line[2:])}</p>")
         elif line.strip():
             if table_open:
                 body.append("</table>")
@@ -265,7 +290,7 @@ def report_html(rep: PaperReproduction, images: dict[str, bytes]) -> str:
             body.append(f"<p>{html.escape(line)}</p>")
     if table_open:
         body.append("</table>")
-    body.append(DISCUSSION)
+    body.append(discussion(rep))
     body.append("<h2>Figures</h2>")
     for name, data in images.items():
         b64 = base64.b64encode(data).decode("ascii")
