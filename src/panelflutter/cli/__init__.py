@@ -12,6 +12,7 @@ import click
 
 from panelflutter import __version__
 from panelflutter.cli.core import boundary, sweep_command
+from panelflutter.cli.run import run
 from panelflutter.flutter import NoInstabilityError
 
 
@@ -23,6 +24,7 @@ def cli() -> None:
 
 cli.add_command(boundary)
 cli.add_command(sweep_command)
+cli.add_command(run)
 
 
 def main(argv: list[str] | None = None) -> int:

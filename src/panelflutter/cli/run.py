@@ -1,0 +1,74 @@
+"""``panelflutter run CASE.toml``: every analysis of a case file."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import click
+
+from panelflutter.cli.options import echo_json, json_option
+from panelflutter.config import load_case
+from panelflutter.flutter import NoInstabilityError
+from panelflutter.provenance import write_result
+from panelflutter.runner import run_case
+
+RESULT_FILE = "results.json"
+
+
+def prepare_out_dir(out_dir: str | os.PathLike[str], option: str = "--out") -> Path:
+    """Create the output folder if needed and check it is writable, before any computing."""
+    d = Path(out_dir)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(
+            f"{option} = {str(d)!r}: cannot create the folder ({exc.strerror or exc})") from None
+    if not os.access(d, os.W_OK | os.X_OK):
+        raise ValueError(f"{option} = {str(d)!r}: the folder is not writable")
+    return d
+
+
+@click.command("run")
+@click.argument("case_file", metavar="CASE.toml", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help=f"Write {RESULT_FILE} (and its provenance sidecar) into this folder.")
+@json_option
+def run(case_file: str, out_dir: str | None, as_json: bool) -> None:
+    """Run every analysis of a case file (see examples/ and the config reference).
+
+    Values with units are strings ("12 in", "10e6 psi"); plain numbers are SI.
+    """
+    case = load_case(case_file)
+    for warning in case.warnings():
+        click.echo(f"panelflutter: warning: {warning}", err=True)
+    out = prepare_out_dir(out_dir) if out_dir else None
+    results = run_case(case)
+    inputs = case.as_input()
+    if out is not None:
+        write_result(out / RESULT_FILE, results, "run", inputs)
+    if as_json:
+        echo_json({"case": inputs, "results": results})
+    else:
+        for name, res in results.items():
+            click.echo(f"{name}: {_summary(name, res)}")
+    missing = [n for n, r in results.items() if r.get("kind") == "none"]
+    if missing:
+        raise NoInstabilityError(results[missing[0]]["message"])
+
+
+def _summary(name: str, res: dict[str, Any]) -> str:
+    if "lambda_cr" in res:
+        if res["lambda_cr"] is None:
+            return str(res.get("message", "no instability found"))
+        text = f"{res['kind']} at lambda_cr = {res['lambda_cr']:.10g}"
+        if "dynamic_pressure_cr_pa" in res:
+            text += f" (q_cr = {res['dynamic_pressure_cr_pa']:.6g} Pa)"
+        if "margin" in res and res["margin"] is not None:
+            text += f", operating lambda = {res['lambda']:.6g} (margin {res['margin']:.4g})"
+        return text
+    if name == "sweep":
+        return (f"{len(res['lambda'])} points up to lambda = {res['lambda'][-1]:g}, angle of "
+                f"modes 1-2 from {res['angle_deg'][0]:.4g} to {res['angle_deg'][-1]:.4g} deg")
+    return ", ".join(f"{k} = {v}" for k, v in res.items() if isinstance(v, int | float | str))

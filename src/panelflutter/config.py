@@ -1,0 +1,406 @@
+"""Case files: a TOML description of one analysis, validated and turned into model values.
+
+A case names the panel (element count, end conditions, optionally its physical size and
+material), optionally the flow, and one section per analysis to run (``[boundary]``,
+``[sweep]``, ...).  Quantities with units are strings (``"12 in"``, ``"10e6 psi"``,
+``"0.025 lbf*s**2/in**4"``) converted to SI by :mod:`panelflutter.units`; plain numbers are SI.
+The schema is a set of pydantic models: an unknown key, a wrong type, a missing field or a value
+out of range raises :class:`ConfigError` naming, for each problem (separated by "; "), the dotted
+path of the field, the value and what was expected.
+
+Examples
+--------
+>>> case = parse_case('''
+... [panel]
+... elements = 4
+... length = "12 in"
+... thickness = "0.05 in"
+... material = {youngs_modulus = "10e6 psi", poisson_ratio = 0.3, density = 2700}
+... [boundary]
+... ''')
+>>> case.panel.to_panel().length
+0.3048
+>>> parse_case('[panel]\\nelements = 0\\n[boundary]\\n')
+Traceback (most recent call last):
+...
+panelflutter.config.ConfigError: panel.elements = 0: expected an integer >= 1
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from panelflutter.aero import PISTON_THEORY_MIN_ACCURATE_MACH, pressure_parameter
+from panelflutter.assembly import PanelSystem, assemble, assemble_panel
+from panelflutter.model import BoundaryConditions, Flow, Material, Panel
+from panelflutter.units import SI_UNITS, to_si
+
+#: The analyses a case can hold, in the order ``panelflutter run`` performs them.
+ANALYSES = ("boundary", "sweep")
+
+
+class ConfigError(ValueError):
+    """A case file that cannot be read or does not fit the schema (message: one line each)."""
+
+
+def _positive_quantity(kind: str) -> Any:
+    """Metadata of a positive quantity: parse with units, check > 0 against the value as written."""
+    unit = SI_UNITS[kind][0]
+    what = kind.replace("_", " ")
+
+    def convert(v: Any) -> float:
+        x = to_si(v, kind)
+        if x <= 0:
+            got = f", got {x:g} {unit}" if isinstance(v, str) else ""
+            raise ValueError(f"expected a {what} > 0{got}")
+        return x
+
+    return BeforeValidator(convert), Field(
+        gt=0, json_schema_extra={"unit": unit, "accepts": f"number in {unit}, or a unit string"}
+    )
+
+
+Length = Annotated[float, *_positive_quantity("length")]
+Pressure = Annotated[float, *_positive_quantity("pressure")]
+Density = Annotated[float, *_positive_quantity("density")]
+Speed = Annotated[float, *_positive_quantity("speed")]
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False,
+                              populate_by_name=True)
+
+
+class MaterialSpec(_Section):
+    """``[panel.material]``: isotropic material of a physical panel."""
+
+    youngs_modulus: Pressure = Field(description="Young's modulus E [Pa].")
+    poisson_ratio: float = Field(gt=-1, lt=0.5, description="Poisson's ratio nu, in (-1, 0.5).")
+    density: Density = Field(description="Mass density rho [kg/m^3].")
+
+    def to_material(self) -> Material:
+        """The :class:`~panelflutter.model.Material`."""
+        return Material(self.youngs_modulus, self.poisson_ratio, self.density)
+
+
+class PanelSpec(_Section):
+    """``[panel]``: the finite-element model; the physical fields are all given or all left out.
+
+    Without ``length``, ``thickness`` and ``material`` the analysis is nondimensional (lambda,
+    Omega^2), which is all a boundary or a sweep needs; with them results also come in SI units.
+    """
+
+    elements: int = Field(ge=1, description="Number of wide-beam elements N (>= 1).")
+    bc: str = Field(
+        "ss", description="End conditions, leading edge first: ss, cc, cs, sc, cf or fc "
+        "(s = simply supported, c = clamped, f = free).")
+    inplane: float = Field(
+        0.0, description="In-plane load R_x = N_x a^2 / D, compression positive.")
+    length: Length | None = Field(None, description="Panel length a along the flow [m].")
+    thickness: Length | None = Field(None, description="Panel thickness h [m].")
+    material: MaterialSpec | None = Field(None, description="The panel's material.")
+
+    @field_validator("bc")
+    @classmethod
+    def _bc(cls, v: str) -> str:
+        try:
+            return BoundaryConditions.parse(v).code
+        except ValueError as exc:  # "bc = 'xx': expected ..." -> "expected ..."
+            raise ValueError(str(exc).split(": ", 1)[-1]) from None
+
+    @model_validator(mode="after")
+    def _all_or_none(self) -> PanelSpec:
+        given = {k: getattr(self, k) is not None for k in ("length", "thickness", "material")}
+        if any(given.values()) and not all(given.values()):
+            missing = ", ".join(k for k, g in given.items() if not g)
+            raise ValueError(
+                f"a physical panel needs length, thickness and material; missing: {missing}")
+        return self
+
+    @property
+    def physical(self) -> bool:
+        """Whether the physical size and material are given."""
+        return self.material is not None
+
+    def to_panel(self) -> Panel:
+        """The :class:`~panelflutter.model.Panel` (physical cases only)."""
+        if self.material is None or self.length is None or self.thickness is None:
+            raise ConfigError("panel: length, thickness and material are needed for SI results")
+        return Panel(self.length, self.thickness, self.material.to_material(),
+                     BoundaryConditions.parse(self.bc))
+
+    def system(self) -> PanelSystem:
+        """The assembled system: SI for a physical panel, nondimensional otherwise."""
+        if self.physical:
+            return assemble_panel(self.to_panel(), self.elements)
+        return assemble(self.elements, self.bc)
+
+
+class FlowSpec(_Section):
+    """``[flow]``: the operating point; give ``lambda`` or (physical panel) ``dynamic_pressure``."""
+
+    mach: float = Field(gt=1, description="Free-stream Mach number M (> 1: piston theory is "
+                        "supersonic; below ~1.6 first-order piston theory is inaccurate).")
+    lambda_: float | None = Field(None, alias="lambda", ge=0,
+                                  description="Nondimensional pressure lambda of Eq. (6).")
+    dynamic_pressure: Pressure | None = Field(None, description="Dynamic pressure q [Pa].")
+    velocity: Speed | None = Field(None, description="Free-stream speed U [m/s].")
+
+    @model_validator(mode="after")
+    def _one_pressure(self) -> FlowSpec:
+        if self.lambda_ is not None and self.dynamic_pressure is not None:
+            raise ValueError("give lambda or dynamic_pressure, not both")
+        return self
+
+
+class BoundarySpec(_Section):
+    """``[boundary]``: the flutter (or divergence) boundary, as ``panelflutter boundary``."""
+
+    lambda_max: float = Field(5000.0, gt=0, description="Search limit for the instability.")
+    damping: float | None = Field(None, ge=0, description="Also the boundary with the "
+                                  "aerodynamic damping g_a of Eq. (5) (nondimensional).")
+
+
+class SweepSpec(_Section):
+    """``[sweep]``: tracked eigenvalues and the eigenvector angle, as ``panelflutter sweep``."""
+
+    lambda_max: float = Field(gt=0, description="Largest lambda of the sweep.")
+    points: int = Field(201, ge=2, description="Number of equally spaced lambda values from 0.")
+    modes: int = Field(4, ge=1, description="Number of lowest tracked modes reported.")
+    inner_product: Literal["euclidean", "mass"] = Field(
+        "euclidean", description="Scalar product of the angle (Eqs. (7)-(8)).")
+
+
+class Case(_Section):
+    """A case file: the panel, optionally the flow, and at least one analysis section."""
+
+    title: str = Field("", description="Free text, echoed in the results.")
+    panel: PanelSpec
+    flow: FlowSpec | None = None
+    boundary: BoundarySpec | None = None
+    sweep: SweepSpec | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Case:
+        if not any(getattr(self, a) is not None for a in ANALYSES):
+            raise ValueError(f"no analysis: add at least one section of {', '.join(ANALYSES)}")
+        if self.flow is not None and self.flow.dynamic_pressure is not None:
+            if not self.panel.physical:
+                raise ValueError("flow.dynamic_pressure needs a physical panel (length, "
+                                 "thickness, material); give flow.lambda instead")
+        return self
+
+    @property
+    def analyses(self) -> tuple[str, ...]:
+        """The analyses present, in the order they run."""
+        return tuple(a for a in ANALYSES if getattr(self, a) is not None)
+
+    def operating_lambda(self) -> float | None:
+        """lambda of the flow section: given, or from q and M by Eq. (6); None without one."""
+        f = self.flow
+        if f is None:
+            return None
+        if f.dynamic_pressure is not None:
+            return pressure_parameter(f.dynamic_pressure, f.mach, self.panel.to_panel())
+        return f.lambda_
+
+    def to_flow(self) -> Flow | None:
+        """The :class:`~panelflutter.model.Flow`, when q (or lambda of a physical panel) and U
+        are known."""
+        f = self.flow
+        if f is None or f.velocity is None or not self.panel.physical:
+            return None
+        q = f.dynamic_pressure
+        if q is None:
+            from panelflutter.aero import dynamic_pressure
+
+            lam = f.lambda_
+            if lam is None or lam == 0:
+                return None
+            q = dynamic_pressure(lam, f.mach, self.panel.to_panel())
+        return Flow(f.mach, q, f.velocity)
+
+    def warnings(self) -> list[str]:
+        """Conditions that are allowed but make the results doubtful (one line each)."""
+        out = []
+        if self.flow is not None and self.flow.mach < PISTON_THEORY_MIN_ACCURATE_MACH:
+            out.append(f"flow.mach = {self.flow.mach:g}: first-order piston theory is inaccurate "
+                       f"below Mach {PISTON_THEORY_MIN_ACCURATE_MACH:g}")
+        return out
+
+    def as_input(self) -> dict[str, Any]:
+        """The full input in SI, as plain JSON values (the provenance of every result)."""
+        return self.model_dump(mode="json", by_alias=True, exclude_none=True)
+
+
+def parse_case(text: str, source: str = "case") -> Case:
+    """Parse and validate the TOML text of a case.
+
+    Raises
+    ------
+    ConfigError
+        If the text is not TOML or does not fit the schema; its message lists each
+        problem, ``path.to.field = value: expected ...``.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{source}: not a valid TOML file: {exc}") from None
+    return validate_case(data, source)
+
+
+def validate_case(data: Mapping[str, Any], source: str = "case") -> Case:
+    """Validate an already-parsed mapping (see :func:`parse_case`)."""
+    try:
+        return Case.model_validate(data)
+    except ValidationError as exc:
+        lines = [_describe(e) for e in exc.errors()]
+        if source != "case":
+            lines = [f"{source}: {line}" for line in lines]
+        raise ConfigError("; ".join(lines)) from None
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate a case file (see :func:`parse_case`)."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"{p}: cannot read: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(f"{p}: not a valid TOML file: it is not UTF-8 text") from None
+    return parse_case(text, str(p))
+
+
+# -- error messages -------------------------------------------------------------------------
+
+_HINTS = {"flow.mach": " (piston theory needs supersonic flow)"}
+
+_EXPECTED = {
+    "int_type": "expected an integer",
+    "float_type": "expected a number",
+    "string_type": "expected a string",
+    "bool_type": "expected true or false",
+    "model_type": "expected a table",
+    "finite_number": "expected a finite number",
+}
+
+
+def _describe(err: Mapping[str, Any]) -> str:
+    loc = [p for p in err["loc"] if isinstance(p, str | int)]
+    path = ".".join(str(p) for p in loc) or "(top level)"
+    kind = err["type"]
+    value = err.get("input")
+    ctx = err.get("ctx") or {}
+    if kind == "extra_forbidden":
+        allowed = _allowed_keys(loc[:-1])
+        hint = f" (expected one of: {', '.join(allowed)})" if allowed else ""
+        return f"{path}: unknown key{hint}"
+    if kind == "missing":
+        return f"{path}: missing (required)"
+    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        bound = ctx.get("gt", ctx.get("ge", ctx.get("lt", ctx.get("le"))))
+        rel = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<",
+               "less_than_equal": "<="}[kind]
+        what = _range_text(loc) or f"a number {rel} {bound:g}"
+        integer = isinstance(value, int) and _field_is_int(loc)
+        if integer:
+            what = f"an integer {rel} {bound}"
+        return f"{path} = {_show(value)}: expected {what}{_HINTS.get(path, '')}"
+    if kind == "int_type" and _field_lower_bound(loc) is not None:
+        return f"{path} = {_show(value)}: expected an integer >= {_field_lower_bound(loc)}"
+    if kind in _EXPECTED:
+        return f"{path} = {_show(value)}: {_EXPECTED[kind]}"
+    if kind == "literal_error":
+        expected = ctx.get("expected", "one of the listed values")
+        return f"{path} = {_show(value)}: expected {expected}"
+    msg = str(err.get("msg", ""))
+    msg = msg.removeprefix("Value error, ")
+    if kind == "value_error" and not loc:
+        return msg
+    if kind == "value_error" and isinstance(value, Mapping):
+        return f"{path}: {msg}"
+    return f"{path} = {_show(value)}: {msg}"
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, Mapping):
+        return "{...}"
+    return repr(value)
+
+
+def _field_at(loc: list[Any]) -> Any:
+    """The pydantic FieldInfo at a location of the Case schema, or None."""
+    model: Any = Case
+    info = None
+    for part in loc:
+        if model is None or not isinstance(part, str):
+            return None
+        fields = model.model_fields
+        name = next((n for n, f in fields.items() if part in (n, f.alias)), None)
+        if name is None:
+            return None
+        info = fields[name]
+        model = _model_of(info.annotation)
+    return info
+
+
+def _model_of(annotation: Any) -> Any:
+    for t in (annotation, *getattr(annotation, "__args__", ())):
+        if isinstance(t, type) and issubclass(t, BaseModel):
+            return t
+    return None
+
+
+def _allowed_keys(loc: list[Any]) -> list[str]:
+    model = Case if not loc else _model_of(getattr(_field_at(loc), "annotation", None))
+    if model is None:
+        return []
+    return [f.alias or n for n, f in model.model_fields.items()]
+
+
+def _field_is_int(loc: list[Any]) -> bool:
+    info = _field_at(loc)
+    return info is not None and info.annotation is int
+
+
+def _field_lower_bound(loc: list[Any]) -> Any:
+    info = _field_at(loc)
+    if info is None or info.annotation is not int:
+        return None
+    for m in info.metadata:
+        if getattr(m, "ge", None) is not None:
+            return m.ge
+    return None
+
+
+def _range_text(loc: list[Any]) -> str | None:
+    """'a number in (-1, 0.5)' for a field bounded on both sides."""
+    info = _field_at(loc)
+    if info is None:
+        return None
+    lo = hi = None
+    for m in info.metadata:
+        lo = getattr(m, "gt", None) if lo is None else lo
+        hi = getattr(m, "lt", None) if hi is None else hi
+    if lo is not None and hi is not None:
+        return f"a number in ({lo}, {hi})"
+    return None

@@ -1,0 +1,162 @@
+"""``panelflutter run CASE.toml``: the examples, agreement with the commands, result files."""
+
+import hashlib
+import json
+from pathlib import Path
+
+import pytest
+
+from panelflutter import __version__
+from panelflutter.cli import main
+
+EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.toml"))
+
+
+def run(capsys, *args):
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_paper_example_is_first_and_present():
+    assert any(p.name == "paper.toml" for p in EXAMPLES)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_every_example_runs(capsys, path):
+    code, out, err = run(capsys, "run", path, "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert set(data) == {"case", "results"} and data["results"]
+    for res in data["results"].values():
+        if "lambda_cr" in res:
+            assert res["lambda_cr"] > 0
+
+
+def test_paper_example_matches_the_commands(capsys):
+    paper = Path(__file__).parent.parent / "examples" / "paper.toml"
+    code, out, _ = run(capsys, "run", paper, "--json")
+    assert code == 0
+    res = json.loads(out)["results"]
+    code, out, _ = run(
+        capsys, "boundary", "--elements", "4", "--bc", "ss", "--lambda-max", "1000", "--json"
+    )
+    assert code == 0
+    direct = json.loads(out)
+    assert {k: res["boundary"][k] for k in direct} == direct
+    assert res["boundary"]["lambda_cr"] == pytest.approx(342.347255, rel=1e-8)
+    code, out, _ = run(
+        capsys,
+        "sweep",
+        "-n",
+        "4",
+        "--lambda-max",
+        "500",
+        "--points",
+        "51",
+        "--modes",
+        "4",
+        "--json",
+    )
+    assert json.loads(out) == res["sweep"]
+
+
+def test_physical_results(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("""
+[panel]
+elements = 6
+length = "0.5 m"
+thickness = "2 mm"
+material = { youngs_modulus = "70 GPa", poisson_ratio = 0.33, density = "2700 kg/m**3" }
+[flow]
+mach = 2
+lambda = 100
+[boundary]
+""")
+    code, out, _ = run(capsys, "run", case, "--json")
+    assert code == 0
+    b = json.loads(out)["results"]["boundary"]
+    d = 70e9 * 0.002**3 / (12 * (1 - 0.33**2))
+    # q = lambda D sqrt(M^2 - 1) / (2 a^3), Eq. (6); f = Omega sqrt(D / (rho h a^4)) / (2 pi)
+    assert b["dynamic_pressure_cr_pa"] == pytest.approx(
+        b["lambda_cr"] * d * 3**0.5 / (2 * 0.5**3), rel=1e-12
+    )
+    assert b["frequency_cr_hz"] == pytest.approx(
+        b["omega_cr"] * (d / (2700 * 0.002 * 0.5**4)) ** 0.5 / (2 * 3.141592653589793), rel=1e-12
+    )
+    assert b["lambda"] == 100 and b["stable"] is True
+    assert b["margin"] == pytest.approx(b["lambda_cr"] / 100)
+
+
+def test_result_file_is_reproducible_and_has_provenance(capsys, tmp_path):
+    paper = Path(__file__).parent.parent / "examples" / "paper.toml"
+    outs = []
+    for name in ("a", "b"):
+        code, _, err = run(capsys, "run", paper, "--out", tmp_path / name)
+        assert code == 0, err
+        outs.append(tmp_path / name)
+    a, b = ((d / "results.json").read_bytes() for d in outs)
+    assert a == b  # byte for byte
+    data = json.loads(a)
+    prov = data["provenance"]
+    assert prov["version"] == __version__ and prov["command"] == "run"
+    assert prov["input"]["panel"]["length"] == 0.3048  # the full input, in SI
+    assert "created" not in json.dumps(data)  # no timestamps inside the numerical content
+    side = json.loads((outs[0] / "results.json.provenance.json").read_text())
+    assert side["sha256"] == hashlib.sha256(a).hexdigest()
+    assert side["created"].endswith("+00:00") and side["version"] == __version__
+    assert side["input"] == prov["input"]
+    assert sorted(p.name for p in outs[0].iterdir()) == [
+        "results.json",
+        "results.json.provenance.json",
+    ]  # no temporary leftovers
+
+
+def test_low_mach_warns_on_stderr(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("[panel]\nelements = 4\n[flow]\nmach = 1.3\nlambda = 10\n[boundary]\n")
+    code, out, err = run(capsys, "run", case)
+    assert code == 0 and "lambda_cr" in out
+    assert err.count("\n") == 1 and err.startswith("panelflutter: warning: flow.mach = 1.3")
+
+
+def test_no_instability_is_reported_with_exit_1(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("[panel]\nelements = 4\n[boundary]\nlambda_max = 100\n")
+    code, out, err = run(capsys, "run", case, "--json")
+    assert code == 1
+    assert json.loads(out)["results"]["boundary"]["kind"] == "none"
+    assert "no flutter or divergence found for 0 <= lambda <= 100" in err
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("[panel]\nelements = 0\n[boundary]\n", "panel.elements = 0: expected an integer >= 1"),
+        ("[panel\n", "not a valid TOML file"),
+        ("[panel]\nelements = 4\n[flow]\nmach = 1\n[boundary]\n", "flow.mach = 1"),
+        ("[panel]\nelements = 4\nbc = 'zz'\n[boundary]\n", "panel.bc = 'zz'"),
+        ("[panel]\nelements = 4\n[boundary]\nlambda_max = nan\n", "boundary.lambda_max = nan"),
+    ],
+)
+def test_bad_case_exit_2_one_line(capsys, tmp_path, text, needle):
+    case = tmp_path / "c.toml"
+    case.write_text(text)
+    code, out, err = run(capsys, "run", case)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("panelflutter: error: ") and needle in err
+
+
+def test_missing_case_file(capsys, tmp_path):
+    code, _, err = run(capsys, "run", tmp_path / "nope.toml")
+    assert code == 2 and "cannot read" in err and err.count("\n") == 1
+
+
+def test_output_folder_that_cannot_be_written(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    paper = Path(__file__).parent.parent / "examples" / "paper.toml"
+    code, out, err = run(capsys, "run", paper, "--out", blocker / "sub")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "--out" in err and "cannot create the folder" in err
