@@ -49,7 +49,10 @@ def test_sweep_json_csv_png(capsys, tmp_path):
     for name in ("fig3-eigenvalues.png", "fig3-angle.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["s.csv", "fig3-eigenvalues.png", "fig3-angle.png"])  # no temporary leftovers
+        ["s.csv", "s.csv.provenance.json", "fig3-eigenvalues.png", "fig3-angle.png"]
+    )  # no temporary leftovers; the CSV's provenance (version, input, time) beside it
+    side = json.loads((tmp_path / "s.csv.provenance.json").read_text())
+    assert side["input"]["points"] == 5 and side["command"] == "sweep" and side["created"]
 
 
 @pytest.mark.parametrize(

@@ -19,6 +19,7 @@ from panelflutter.cli.options import (
 from panelflutter.eigen import INNER_PRODUCTS, pencil, sweep
 from panelflutter.flutter import damped_flutter_boundary, flutter_boundary
 from panelflutter.io import write_atomic
+from panelflutter.provenance import write_sidecar
 
 
 @click.command()
@@ -98,6 +99,9 @@ def sweep_command(
                     row += [repr(float(sw.omega2[k, j].real)), repr(float(sw.omega2[k, j].imag))]
                 w.writerow([*row, repr(float(sw.angle_deg[k]))])
         write_atomic(out_csv, write)
+        write_sidecar(out_csv, "sweep", {
+            "elements": elements, "bc": bc, "inplane": inplane, "lambda_max": lambda_max,
+            "points": points, "modes": modes, "inner_product": inner_product})
     if png_prefix:
         from panelflutter.report.figures import angle_figure, eigenvalue_figure, save
 

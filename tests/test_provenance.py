@@ -1,0 +1,39 @@
+"""Result files: atomic, reproducible byte for byte, with a provenance sidecar."""
+
+import hashlib
+import json
+
+import numpy as np
+import pytest
+
+from panelflutter import __version__
+from panelflutter.provenance import provenance, sidecar_path, write_result, write_sidecar
+
+
+def test_write_result_reproducible(tmp_path):
+    result = {"x": np.array([1.0, np.nan]), "n": np.int64(3), "z": (1, 2)}
+    inputs = {"elements": 4, "bc": "ss"}
+    write_result(tmp_path / "a.json", result, "boundary", inputs)
+    write_result(tmp_path / "b.json", result, "boundary", inputs)
+    a = (tmp_path / "a.json").read_bytes()
+    assert a == (tmp_path / "b.json").read_bytes()
+    data = json.loads(a)
+    assert data == {"provenance": provenance("boundary", inputs),
+                    "result": {"x": [1.0, None], "n": 3, "z": [1, 2]}}
+    assert data["provenance"]["version"] == __version__
+    side = json.loads(sidecar_path(tmp_path / "a.json").read_text())
+    assert side["sha256"] == hashlib.sha256(a).hexdigest() and side["file"] == "a.json"
+    assert {"python", "numpy", "scipy", "platform"} <= side["environment"].keys()
+
+
+def test_unwritable_folder_is_a_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        write_result(tmp_path / "no" / "a.json", {}, "run", {})
+
+
+def test_sidecar_for_any_file(tmp_path):
+    f = tmp_path / "fig.png"
+    f.write_bytes(b"\x89PNG")
+    side = write_sidecar(f, "sweep", {"points": 3})
+    assert side.name == "fig.png.provenance.json"
+    assert json.loads(side.read_text())["sha256"] == hashlib.sha256(b"\x89PNG").hexdigest()
