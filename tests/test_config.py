@@ -266,3 +266,21 @@ def test_low_mach_is_a_warning_not_an_error():
     (w,) = case.warnings()
     assert "flow.mach = 1.3" in w and "inaccurate below Mach 1.6" in w
     assert parse_case(PHYSICAL + "[flow]\nmach = 2\n").warnings() == []
+
+
+def test_reference_lists_every_key_of_the_schema():
+    from pydantic import BaseModel
+
+    from panelflutter.config import Case, reference_markdown
+
+    text = reference_markdown()
+    todo = [Case]
+    while todo:
+        model = todo.pop()
+        for name, info in model.model_fields.items():
+            assert f"| `{info.alias or name}` |" in text
+            for t in (info.annotation, *getattr(info.annotation, "__args__", ())):
+                if isinstance(t, type) and issubclass(t, BaseModel):
+                    todo.append(t)
+    assert "| `poisson_ratio` | number | required | (-1, 0.5), finite |" in text
+    assert "quantity [Pa]" in text and "## `[panel.material]`" in text
