@@ -13,11 +13,31 @@ Two detectors are implemented (section IV of the paper, Fig. 3):
   locate theta = eps by Brent's method and add the remaining distance from the local law
   theta^2 ~ c (lambda_cr - lambda), so the orientation boundary can be compared with the
   coalescence one to high precision.
+
+Two solvers locate the coalescence (``method=``):
+
+* ``"fast"`` (default) - a *predictor* from a Galerkin model of the pencil on its k lowest
+  eigenvectors at lambda = 0 (k = 16: one full solve, then only k x k solves) scans [0,
+  lambda_max] finely and predicts the first instability, its kind and mode pair; a *corrector*
+  on the full model takes a Newton step with the predictor's slope of s(lambda), overshoots the
+  secant estimate slightly to bracket the root and finishes with Brent's method (memoised, so no
+  point is solved twice).  Two full solves at lambda_cr / 3 and 2 lambda_cr / 3 then check that
+  the full model is stable there and that the predictor's spectrum matches it; any doubt (no
+  instability predicted, an instability of another pair or kind met on the way, a mismatch, no
+  bracket after a few steps) falls back to the scan.  The orientation boundary is the zero of a
+  quadratic fit of theta^2 at three points just below lambda_cr.  Typically 9 full solves
+  without and 12 with the orientation boundary, to 1e-12.
+* ``"scan"`` - the robust path: a coarse scan with ``step`` brackets the first unstable lambda,
+  Brent's method finds the root (about 200 + 10 full solves).
+
+Both detect an instability only if it is still present at a scan point; the fast path's
+predictor scans 10x finer than ``step``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -27,6 +47,17 @@ from panelflutter.eigen import Pencil, angle_between, eigenvalues, solve, state_
 
 #: Relative size of an imaginary part that makes an eigenvalue complex.
 COMPLEX_RTOL = 1e-9
+#: Boundary solvers of :func:`flutter_boundary`.
+METHODS = ("fast", "scan")
+#: Size of the fast path's Galerkin predictor (lowest eigenvectors at lambda = 0).
+PREDICTOR_MODES = 16
+#: Relative mismatch between predictor and full spectrum that makes the fast path fall back.
+PREDICTOR_RTOL = 1e-3
+#: Multiple of eps max|Omega^2| taken as the rounding level of the fast path's target (the
+#: measured scatter of the target near the root is 0.03 to 0.07 times eps max|Omega^2|).
+NOISE_FACTOR = 0.125
+#: Relative distances below lambda_cr of the fast path's orientation points.
+ORIENTATION_OFFSETS = (1e-4, 2e-4, 3e-4)
 
 
 class NoInstabilityError(ValueError):
@@ -45,7 +76,10 @@ class FlutterBoundary:
         that coalesce; for divergence both entries are the mode that crosses zero.
     kind : ``"flutter"`` or ``"divergence"``.
     lambda_orientation : where the eigenvector angle reaches zero (None for divergence).
-    solves : number of full-model eigen-solves used.
+    solves : number of full-model eigen-solves used (all of them, including the orientation
+        boundary and, after a fallback, those of the abandoned fast attempt).
+    method : the path that produced the result: ``"fast"``, ``"scan"`` or ``"fast->scan"``
+        (the fast path was in doubt and fell back to the scan).
     """
 
     lambda_cr: float
@@ -54,6 +88,7 @@ class FlutterBoundary:
     kind: Literal["flutter", "divergence"]
     lambda_orientation: float | None
     solves: int
+    method: str = "scan"
 
 
 def _state(omega2: np.ndarray) -> tuple[str, int]:
@@ -88,32 +123,61 @@ def flutter_boundary(
     step: float | None = None,
     rtol: float = 1e-12,
     orientation: bool = True,
+    method: str = "fast",
 ) -> FlutterBoundary:
     """Locate the first instability of the pencil along lambda >= 0.
 
-    A coarse scan brackets the first unstable lambda, Brent's method then finds the root of the
-    signed squared separation (flutter) or of the lowest eigenvalue (divergence).
+    The root is that of the signed squared separation (flutter) or of the lowest eigenvalue
+    (divergence); see the module docstring for the two solvers.
 
     Parameters
     ----------
-    p : the pencil (see :func:`panelflutter.eigen.pencil`).
-    lambda_max : the scan's upper limit.
-    step : the scan step (default ``lambda_max / 200``).
+    p : the pencil (see :func:`panelflutter.eigen.pencil`, or
+        :func:`panelflutter.reduced.reduced_pencil` for large models).
+    lambda_max : the search's upper limit.
+    step : the scan step (default ``lambda_max / 200``; the fast predictor scans 10x finer).
     rtol : relative tolerance of the root.
     orientation : also locate the orientation boundary (the angle reaching zero).
+    method : ``"fast"`` (predictor-corrector, falls back to the scan when in doubt) or
+        ``"scan"`` (coarse scan + Brent).
 
     Raises
     ------
     NoInstabilityError
         If the panel is stable up to ``lambda_max``.
+
+    Examples
+    --------
+    >>> from panelflutter.assembly import assemble
+    >>> from panelflutter.eigen import pencil
+    >>> b = flutter_boundary(pencil(assemble(4, "ss")))
+    >>> round(b.lambda_cr, 3), b.kind, b.method, b.solves <= 15
+    (342.347, 'flutter', 'fast', True)
     """
     if not (np.isfinite(lambda_max) and lambda_max > 0):
         raise ValueError(f"lambda_max = {lambda_max!r}: expected a positive finite number")
     h = lambda_max / 200 if step is None else step
     if not (np.isfinite(h) and 0 < h <= lambda_max):
         raise ValueError(f"step = {step!r}: expected a positive number <= lambda_max")
+    if not (np.isfinite(rtol) and 0 < rtol < 1):
+        raise ValueError(f"rtol = {rtol!r}: expected a number in (0, 1)")
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r}: expected one of {METHODS}")
+    if method == "scan":
+        return _scan_boundary(p, lambda_max, h, rtol, orientation)
+    fast = _fast_boundary(p, lambda_max, h, rtol, orientation)
+    if isinstance(fast, FlutterBoundary):
+        return fast
+    b = _scan_boundary(p, lambda_max, h, rtol, orientation, spent=fast)
+    return replace(b, method="fast->scan")
+
+
+def _scan_boundary(
+    p: Pencil, lambda_max: float, h: float, rtol: float, orientation: bool, spent: int = 0
+) -> FlutterBoundary:
+    """The robust path: coarse scan with step ``h``, then Brent's method."""
     grid = np.append(np.arange(0.0, lambda_max, h), lambda_max)
-    solves = 0
+    solves = spent
     prev = None
     for lam in grid:
         solves += 1
@@ -126,10 +190,7 @@ def flutter_boundary(
             f"no flutter or divergence found for 0 <= lambda <= {lambda_max:g}"
         )
     if prev is None:
-        w0 = eigenvalues(p, 0.0)
-        return FlutterBoundary(0.0, float(np.sqrt(max(w0[max(i, 0)].real, 0.0))),
-                               (i + 1, i + 2) if kind == "flutter" else (1, 1),
-                               kind, None, solves)  # type: ignore[arg-type]
+        return _at_zero(eigenvalues(p, 0.0), kind, i, solves, "scan")
     lo, hi = float(prev), float(lam)
     count = [0]
 
@@ -146,7 +207,7 @@ def flutter_boundary(
     lam_cr = float(brentq(g, lo, hi, xtol=xtol, rtol=max(rtol, 4 * np.finfo(float).eps)))
     solves += count[0]
     if kind == "divergence":
-        return FlutterBoundary(lam_cr, 0.0, (1, 1), "divergence", None, solves + 0)
+        return FlutterBoundary(lam_cr, 0.0, (1, 1), "divergence", None, solves, "scan")
     w = eigenvalues(p, lam_cr)
     solves += 1
     omega_cr = float(np.sqrt(max(0.5 * (w[i] + w[i + 1]).real, 0.0)))
@@ -154,7 +215,177 @@ def flutter_boundary(
     if orientation:
         lam_or, n_or = _orientation_boundary(p, i, lo, hi)
         solves += n_or
-    return FlutterBoundary(lam_cr, omega_cr, (i + 1, i + 2), "flutter", lam_or, solves)
+    return FlutterBoundary(lam_cr, omega_cr, (i + 1, i + 2), "flutter", lam_or, solves, "scan")
+
+
+def _at_zero(w0: np.ndarray, kind: str, i: int, solves: int, method: str) -> FlutterBoundary:
+    """The boundary of a pencil already unstable at lambda = 0."""
+    if kind == "divergence":
+        return FlutterBoundary(0.0, 0.0, (1, 1), "divergence", None, solves, method)
+    omega = float(np.sqrt(max(w0[i].real, 0.0)))
+    return FlutterBoundary(0.0, omega, (i + 1, i + 2), "flutter", None, solves, method)
+
+
+def _target(w: np.ndarray, kind: str, i: int) -> float:
+    """The function whose root is the boundary: s_i (flutter) or Re Omega^2_1 (divergence)."""
+    if kind == "divergence":
+        return float(w[0].real)
+    d = w[i + 1] - w[i]
+    return float((d * d).real)
+
+
+class _Doubt(Exception):
+    """The fast path cannot vouch for its result; fall back to the scan."""
+
+
+def _predict(
+    a0: np.ndarray, aa: np.ndarray, lambda_max: float, h: float
+) -> tuple[str, int, float, float] | None:
+    """First instability of the small pencil a0 + lambda aa: (kind, i, lambda, d target / d lambda).
+
+    None if it is stable on [0, lambda_max] or already unstable at 0.
+    """
+    grid = np.linspace(0.0, lambda_max, int(np.ceil(10 * lambda_max / h)) + 1)
+    w = np.linalg.eigvals(a0[None] + grid[:, None, None] * aa[None]).astype(complex)
+    w = np.take_along_axis(w, np.lexsort((w.imag, w.real), axis=-1), axis=-1)
+    unstable = (_state(wj) for wj in w)
+    j, (kind, i) = next(
+        ((j, st) for j, st in enumerate(unstable) if st[0] != "stable"), (0, ("stable", -1))
+    )
+    if j == 0:
+        return None
+
+    def g(x: float) -> float:
+        wx = np.linalg.eigvals(a0 + x * aa).astype(complex)
+        return _target(wx[np.lexsort((wx.imag, wx.real))], kind, i)
+
+    lam = float(brentq(g, grid[j - 1], grid[j], xtol=1e-13 * grid[j], rtol=1e-13))
+    dx = 1e-5 * max(lam, 1.0)
+    slope = (g(lam + dx) - g(lam - dx)) / (2 * dx)
+    return kind, i, lam, slope
+
+
+def _fast_boundary(
+    p: Pencil, lambda_max: float, h: float, rtol: float, orientation: bool
+) -> FlutterBoundary | int:
+    """Predictor-corrector boundary (module docstring); returns the solves spent if in doubt."""
+    n_solves = 1
+    w0, y0 = np.linalg.eig(p.base_std)
+    order = np.lexsort((w0.imag, w0.real))
+    w0 = w0[order].astype(complex)
+    kind0, i0 = _state(w0)
+    if kind0 != "stable":
+        return _at_zero(w0, kind0, i0, n_solves, "fast")
+    k = min(p.n_dofs, PREDICTOR_MODES)
+    q, _ = np.linalg.qr(np.real(y0[:, order[:k]]))
+    a0, aa = q.T @ p.base_std @ q, q.T @ p.aero_std @ q
+    pred = _predict(a0, aa, lambda_max, h)
+    if pred is None:
+        return n_solves
+    kind, i, lam_g, slope = pred
+    values: dict[float, float] = {0.0: _target(w0, kind, i)}
+    spectra: dict[float, np.ndarray] = {0.0: w0}
+
+    def f(x: float) -> float:
+        nonlocal n_solves
+        if x not in values:
+            if not 0.0 < x <= lambda_max:
+                raise _Doubt
+            n_solves += 1
+            w = eigenvalues(p, x)
+            val = _target(w, kind, i)
+            state = _state(w)
+            if val > 0 and state[0] != "stable":
+                raise _Doubt  # another pair or kind is unstable first
+            values[x], spectra[x] = val, w
+        return values[x]
+
+    try:
+        # rounding level of the target: eigenvalues carry errors ~ eps max|Omega^2|
+        w_err = NOISE_FACTOR * np.finfo(float).eps * float(np.abs(w0).max())
+        noise = w_err if kind == "divergence" else w_err * float(abs(w0[i + 1]))
+        lam_cr = _correct(f, lam_g, slope, rtol, noise)
+        # the full model must be stable below lambda_cr, and the predictor right about it
+        for x in (lam_cr / 3, 2 * lam_cr / 3):
+            f(x)
+            w, wr = spectra[x][: k // 2], _small_spectrum(a0 + x * aa)[: k // 2]
+            if _state(spectra[x])[0] != "stable" or (
+                np.abs(w - wr).max() > PREDICTOR_RTOL * np.abs(w).max()
+            ):
+                raise _Doubt
+    except _Doubt:
+        return n_solves
+    if kind == "divergence":
+        return FlutterBoundary(lam_cr, 0.0, (1, 1), "divergence", None, n_solves, "fast")
+    # the pair's mean is well conditioned through the coalescence: take the nearest solve
+    w = spectra[min(spectra, key=lambda x: abs(x - lam_cr))]
+    omega_cr = float(np.sqrt(max(0.5 * (w[i] + w[i + 1]).real, 0.0)))
+    lam_or = None
+    if orientation:
+        lam_or = _orientation_extrapolated(p, i, lam_cr)
+        n_solves += len(ORIENTATION_OFFSETS)
+    return FlutterBoundary(lam_cr, omega_cr, (i + 1, i + 2), "flutter", lam_or, n_solves, "fast")
+
+
+def _small_spectrum(a: np.ndarray) -> np.ndarray:
+    w = np.linalg.eigvals(a).astype(complex)
+    return w[np.lexsort((w.imag, w.real))]
+
+
+def _correct(
+    f: Callable[[float], float], x0: float, slope: float, rtol: float, noise: float
+) -> float:
+    """Root of ``f`` near the prediction ``x0``, to ``rtol`` relative (bracketed) or until
+    ``|f|`` is below its rounding level ``noise``.
+
+    A Newton step with the predicted slope, then secant steps on the latest two points, kept
+    inside the bracket once there is one (bisection when a step leaves it or the bracket stops
+    halving); a step shorter than the tolerance is lengthened to it, so that the point lands
+    across the root and closes the bracket.
+    """
+    xtol = rtol * abs(x0)
+    x1, f1 = x0, f(x0)
+    if abs(f1) <= noise:
+        return x1
+    x2 = x0 - f1 / slope if slope != 0 else x0 * (1 + 1e-6)
+    lo, hi = -np.inf, np.inf  # f(lo) > 0 > f(hi) once both are finite
+    if f1 > 0:
+        lo = x1
+    else:
+        hi = x1
+    width = np.inf
+    for it in range(40):
+        if abs(x2 - x1) < 0.5 * xtol:
+            x2 = x1 + np.copysign(0.5 * xtol, x2 - x1 if x2 != x1 else -f1 * slope)
+        f2 = f(x2)
+        if abs(f2) <= noise:
+            return x2
+        if f2 > 0:
+            lo = max(lo, x2)
+        else:
+            hi = min(hi, x2)
+        bracketed = np.isfinite(lo) and np.isfinite(hi)
+        if bracketed and hi - lo <= 2 * xtol:
+            r = x2 - f2 * (x2 - x1) / (f2 - f1) if f2 != f1 else 0.5 * (lo + hi)
+            return float(min(max(r, lo), hi))
+        r = x2 - f2 * (x2 - x1) / (f2 - f1) if f2 != f1 else x2 + (x2 - x1)
+        if bracketed:
+            if not lo < r < hi or (it % 3 == 2 and hi - lo > 0.5 * width):
+                r = 0.5 * (lo + hi)
+            if it % 3 == 2:
+                width = hi - lo
+        x1, f1, x2 = x2, f2, float(r)
+    raise _Doubt
+
+
+def _orientation_extrapolated(p: Pencil, i: int, lam_cr: float) -> float:
+    """Zero of a quadratic fit of theta^2 in the distance below lambda_cr (theta^2 ~ c d)."""
+    d = np.array(ORIENTATION_OFFSETS) * lam_cr
+    th2 = np.array([_angle_rad(p, lam_cr - x, i) ** 2 for x in d])
+    c2, c1, c0 = np.polyfit(d, th2, 2)
+    # theta^2 = c0 + c1 d + c2 d^2 = 0 at the small root d0 ~ -c0 / c1
+    d0 = -c0 / c1 if c2 == 0 else 2 * c0 / (-c1 - np.sqrt(max(c1 * c1 - 4 * c2 * c0, 0.0)))
+    return float(lam_cr - d0)
 
 
 def _orientation_boundary(

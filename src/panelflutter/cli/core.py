@@ -48,6 +48,7 @@ def boundary(
         "bc": bc,
         "inplane": inplane,
         "solves": b.solves,
+        "method": b.method,
     }
     if damping is not None:
         out |= {"damping": damping, "lambda_cr_damped": damped}
