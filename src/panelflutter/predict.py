@@ -1,0 +1,389 @@
+"""Lead time: predict the flutter boundary lambda_cr from sub-critical eigen-solutions.
+
+Two predictors, both fed with the two lowest modes at a few lambda values below the boundary
+(:class:`ModalData`, from the model by :func:`sample` or from noisy sensors by :func:`measure`):
+
+**Angle (eigenvector orientation).**  Near a coalescence the dynamics are those of the two
+coalescing modes.  In the basis of these two modes the pencil is the 2 x 2 matrix
+
+    A(lambda) = [[a(lambda), b(lambda)], [c(lambda), d(lambda)]],
+
+with entries affine in lambda (stiffness plus lambda times the aerodynamic coupling; a control
+Delta K only adds constants).  Its eigenvalues are mu = (a + d) / 2 +- sqrt(Delta) / 2 with the
+*discriminant* Delta = (d - a)^2 + 4 b c, a quadratic in lambda that vanishes at lambda_cr, and
+its eigenvectors are y+- = (b, (d - a) / 2 +- sqrt(Delta) / 2).  For any inner product W (2 x 2
+in this basis) the Gram determinant of the pair is det(W) (det[y+ y-])^2 = det(W) b^2 Delta and
+y+^T W y- = b L(lambda) with L = W11 b + W12 (d - a) - W22 c affine in lambda, so
+
+    tan^2 theta = det(W) Delta(lambda) / L(lambda)^2.                                  (*)
+
+Hence theta ~ sqrt(lambda_cr - lambda) near the boundary (Delta has a simple root there), and
+tan^2 theta L^2 is, in the two-mode model, exactly a quadratic with root lambda_cr.  For the
+uncontrolled panel with w = 0 at both edges (ss, cc, cs) the aerodynamic matrix is exactly
+antisymmetric, b = -c is proportional to lambda, the in-vacuo modes are orthogonal in the mass
+inner product, so L is proportional to lambda, and the spectrum is even in lambda
+(K - lambda Ka = (K + lambda Ka)^T): Delta = Delta_0 (1 - lambda^2 / lambda_cr^2).  The fitted
+laws, with x = lambda / lambda_top (lambda_top the largest lambda of the data) and r =
+lambda_cr / lambda_top, are
+
+* ``"even"`` (default):  tan^2 theta = (r^2 - x^2) (b0 + b1 x^2) / x^2, i.e. (*) with L ~ x,
+  Delta even and a slowly varying factor b0 + b1 x^2 that absorbs the higher modes;
+* ``"odd"``:  tan^2 theta = (r - x) (b0 + b1 x) / x^2 (Delta a general quadratic);
+* ``"general"``:  tan^2 theta = (r - x) (b0 + b1 x) / (x - x0)^2, the pole x0 (where the two
+  modes are orthogonal, theta = 90 deg) free, for controlled panels whose modes are not
+  orthogonal at lambda = 0.
+
+The law is fitted to the measured angles (residuals in theta, by ``scipy.optimize.least_squares``)
+and its root r is the prediction.  Fitting theta itself with a straight line, or theta^2 or
+sin^2 theta with a polynomial, is much worse (several percent from data up to 70 %): (*) says
+that tan^2 theta, not theta^2, carries the discriminant, and that the 1 / L^2 factor is what
+bends the curve.  The angle of Eqs. (7)-(8) is used with the scalar product of the data: mass
+weighted for model data (the in-vacuo modes are then orthogonal, the premise of the law), plain
+Euclidean on sensor deflections (w at points, a quadrature of the L2 = mass product).
+
+**Discriminant (baseline, the flutter-margin family).**  Zimmerman and Weissenburger (1964) observed
+that for a two-mode coalescence a stability margin built from the frequency separation is nearly
+quadratic in the dynamic pressure.  Here the margin is the squared separation
+F(lambda) = (Omega_2^2 - Omega_1^2)^2 = Delta, which the two-mode model makes exactly quadratic;
+a quadratic in lambda is fitted by linear least squares and its first root above the data is the
+prediction.
+
+**Intervals.**  The root's standard error follows from the fit's residual covariance
+s^2 (J^T J)^-1 (J the Jacobian of the residuals, s^2 the residual variance with n - p degrees of
+freedom), propagated to the root by the delta method; the interval is
+lambda_cr +- t_{n-p}((1 + level) / 2) * inflation * se.  The inflation factor is calibrated in
+``tests/test_predict.py`` (coverage of 90 % intervals over 100 seeds, 1 % noise, 5 sensors).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.stats import t as student_t
+
+from panelflutter.assembly import PanelSystem
+from panelflutter.eigen import Pencil, angle_between, sweep
+from panelflutter.elements import hermite_shape_functions
+
+LAWS = ("even", "odd", "general")
+METHODS = ("angle", "discriminant")
+#: Factor applied to the delta-method half-width (calibrated for coverage, see module docstring).
+INTERVAL_INFLATION = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class ModalData:
+    """The two lowest modes at a few sub-critical lambda values.
+
+    Attributes
+    ----------
+    lambdas : (P,) ascending nondimensional pressures.
+    omega2 : (P, 2) Omega^2 of the two modes (nondimensional).
+    shapes : (P, K, 2) the two mode shapes (free DOFs of the model, or K sensor deflections).
+    weight : (K, K) the scalar product of the angle (None for Euclidean).
+    """
+
+    lambdas: np.ndarray
+    omega2: np.ndarray
+    shapes: np.ndarray
+    weight: np.ndarray | None = None
+
+    def angles(self) -> np.ndarray:
+        """Angle theta between the two shapes at each lambda, radians (Eqs. (7)-(8))."""
+        a = angle_between(self.shapes[:, :, 0], self.shapes[:, :, 1], self.weight)
+        return np.radians(a)
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """A predicted flutter boundary.
+
+    Attributes
+    ----------
+    lambda_cr : predicted lambda_cr.
+    interval : (low, high) interval at ``level``.
+    level : confidence level of the interval.
+    method : ``"angle"`` or ``"discriminant"``.
+    law : the fitted law (``"even"``, ``"odd"``, ``"general"`` or ``"quadratic"``).
+    lambda_top : the largest lambda of the data.
+    standard_error : delta-method standard error of ``lambda_cr``.
+    """
+
+    lambda_cr: float
+    interval: tuple[float, float]
+    level: float
+    method: str
+    law: str
+    lambda_top: float
+    standard_error: float
+
+    @property
+    def lead_time(self) -> float:
+        """lambda_cr - lambda_top: how far ahead of the data the boundary is predicted."""
+        return self.lambda_cr - self.lambda_top
+
+
+def sample(
+    p: Pencil,
+    lambdas: Sequence[float] | np.ndarray,
+    *,
+    modes: tuple[int, int] = (1, 2),
+    inner_product: Literal["mass", "euclidean"] = "mass",
+) -> ModalData:
+    """Exact modal data of the model (noise-free, full DOF vectors).
+
+    ``inner_product`` is the scalar product of the angle: ``"mass"`` (default, the premise of
+    the angle law) or ``"euclidean"`` (the paper's Eqs. (7)-(8) on the DOF vector).
+    """
+    if inner_product not in ("mass", "euclidean"):
+        raise ValueError(f"inner_product = {inner_product!r}: expected 'mass' or 'euclidean'")
+    sw = sweep(p, lambdas, modes=modes)
+    i, j = modes[0] - 1, modes[1] - 1
+    weight = p.mass if inner_product == "mass" else None
+    return ModalData(sw.lambdas, sw.omega2[:, [i, j]], sw.vectors[:, :, [i, j]], weight)
+
+
+def sensor_positions(system: PanelSystem, spec: int | str) -> np.ndarray:
+    """Sensor x positions: ``"joints"`` (all N + 1 joints) or K equally spaced interior points.
+
+    K points are at x_k = k a / (K + 1), k = 1..K (the edges are supports for most panels).
+
+    Examples
+    --------
+    >>> from panelflutter import assemble
+    >>> sensor_positions(assemble(4), 3).tolist()
+    [0.25, 0.5, 0.75]
+    """
+    if isinstance(spec, str):
+        if spec.strip().lower() == "joints":
+            return system.node_positions()
+        try:
+            spec = int(spec)
+        except ValueError:
+            raise ValueError(
+                f"sensors = {spec!r}: expected 'joints' or a number of points >= 2"
+            ) from None
+    if isinstance(spec, bool) or not isinstance(spec, int | np.integer) or spec < 2:
+        raise ValueError(f"sensors = {spec!r}: expected 'joints' or a number of points >= 2")
+    return system.length * np.arange(1, spec + 1) / (spec + 1)
+
+
+def sensor_matrix(system: PanelSystem, positions: np.ndarray) -> np.ndarray:
+    """(K, n_dofs) matrix C with C v = deflections w(x_k) of the Hermite interpolant of v."""
+    x = np.asarray(positions, dtype=float)
+    if x.ndim != 1 or np.any(x < 0) or np.any(x > system.length * (1 + 1e-12)):
+        raise ValueError(f"positions: expected points in [0, {system.length:g}]")
+    n = system.n_elements
+    le = system.length / n
+    e = np.minimum((x / le).astype(int), n - 1)
+    n_shape, _ = hermite_shape_functions(x / le - e, le)
+    full = np.zeros((x.size, 2 * (n + 1)))
+    for k in range(x.size):
+        full[k, 2 * e[k] : 2 * e[k] + 4] = n_shape[k]
+    # a vector's full expansion is E v (E the free-DOF embedding), so C = S E
+    return full[:, system.free_dofs]
+
+
+def measure(
+    p: Pencil,
+    system: PanelSystem,
+    lambdas: Sequence[float] | np.ndarray,
+    *,
+    sensors: int | str = 5,
+    noise: float = 0.0,
+    frequency_noise: float | None = None,
+    rng: np.random.Generator | None = None,
+) -> ModalData:
+    """Mode shapes observed at sensors with relative Gaussian noise, and noisy eigenvalues.
+
+    Each mode shape (unit eigenvector, Hermite-interpolated at the sensors) gets independent
+    N(0, (noise * rms)^2) noise per sensor and lambda, rms being the root mean square of that
+    shape's sensor values (a noise floor relative to the signal, so sensors near a node are not
+    noise-free).  Each Omega^2 is multiplied by (1 + frequency_noise * eps)^2 (relative noise on
+    the frequency Omega).  By default ``frequency_noise = noise / 10``: modal testing identifies
+    frequencies about an order of magnitude more accurately than mode shapes.
+
+    Parameters
+    ----------
+    p, system : the pencil and the system it was built from (for the sensor geometry).
+    lambdas : ascending sub-critical pressures.
+    sensors : ``"joints"`` or the number K of equally spaced interior sensors.
+    noise : relative mode-shape noise level (0.01 = 1 %).
+    frequency_noise : relative noise on Omega (default ``noise / 10``).
+    rng : the random generator (``numpy.random.default_rng(seed)``).
+    """
+    if not (np.isfinite(noise) and noise >= 0):
+        raise ValueError(f"noise = {noise!r}: expected a finite number >= 0")
+    fnoise = noise / 10 if frequency_noise is None else frequency_noise
+    if not (np.isfinite(fnoise) and fnoise >= 0):
+        raise ValueError(f"frequency_noise = {frequency_noise!r}: expected a finite number >= 0")
+    if p.n_dofs != system.n_dofs:
+        raise ValueError(
+            f"system: expected the system of the pencil ({p.n_dofs} DOFs), got {system.n_dofs}"
+        )
+    g = np.random.default_rng() if rng is None else rng
+    exact = sample(p, lambdas)
+    c = sensor_matrix(system, sensor_positions(system, sensors))
+    y = np.einsum("kd,pdm->pkm", c, exact.shapes.real)
+    rms = np.sqrt(np.mean(y**2, axis=1, keepdims=True))
+    y = y + noise * rms * g.standard_normal(y.shape)
+    w = exact.omega2.real * (1.0 + fnoise * g.standard_normal(exact.omega2.shape)) ** 2
+    return ModalData(exact.lambdas, w.astype(complex), y, None)
+
+
+def _check_data(data: ModalData, minimum: int) -> None:
+    lam = data.lambdas
+    if lam.ndim != 1 or lam.size < minimum or np.any(np.diff(lam) <= 0) or lam[0] < 0:
+        raise ValueError(
+            f"lambdas: expected at least {minimum} ascending values >= 0, got {lam.tolist()!r}"
+        )
+
+
+def _law_model(law: str, x: np.ndarray, params: np.ndarray) -> np.ndarray:
+    r, b0, b1 = params[:3]
+    if law == "even":
+        disc = (r * r - x * x) * np.exp(b0 + b1 * x * x)
+        pole = x
+    elif law == "odd":
+        disc = (r - x) * np.exp(b0 + b1 * x)
+        pole = x
+    else:
+        disc = (r - x) * np.exp(b0 + b1 * x)
+        pole = x - params[3]
+    return np.arctan2(np.sqrt(np.maximum(disc, 0.0)), np.abs(pole))
+
+
+def _interval(
+    value: float, se: float, dof: int, level: float
+) -> tuple[float, float]:
+    half = float(student_t.ppf(0.5 * (1.0 + level), max(dof, 1))) * INTERVAL_INFLATION * se
+    return value - half, value + half
+
+
+def predict_angle(
+    data: ModalData, *, law: Literal["even", "odd", "general"] = "even", level: float = 0.9
+) -> Prediction:
+    """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
+
+    Raises
+    ------
+    ValueError
+        On bad data, or when no law with a root above the data fits (angles not decreasing).
+    """
+    if law not in LAWS:
+        raise ValueError(f"law = {law!r}: expected one of {LAWS}")
+    _check_level(level)
+    n_par = 4 if law == "general" else 3
+    _check_data(data, n_par + 1)
+    top = float(data.lambdas[-1])
+    if top <= 0:
+        raise ValueError("lambdas: expected a largest value > 0")
+    x = data.lambdas / top
+    theta = data.angles()
+    if law != "general" and x[0] == 0:
+        x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
+
+    def residual(q: np.ndarray) -> np.ndarray:
+        return _law_model(law, x, q) - theta
+
+    best = None
+    for r0 in (1.1, 1.3, 1.6, 2.2):
+        starts = [[r0, 0.0, 0.0]] if law != "general" else [
+            [r0, 0.0, 0.0, x0] for x0 in (0.0, 0.5 * x[0] if x[0] > 0 else -0.1)]
+        for q0 in starts:
+            try:
+                res = least_squares(residual, np.array(q0, dtype=float), method="lm")
+            except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - defensive
+                continue
+            if res.x[0] > 1.0 and (best is None or res.cost < best.cost):
+                best = res
+    if best is None:
+        raise ValueError("angle data: no law with a boundary above the data fits; "
+                         "is the angle decreasing?")
+    dof = x.size - n_par
+    se = _standard_error(best.jac, best.fun, dof)[0] * top
+    lam_cr = float(best.x[0] * top)
+    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "angle", law, top, se)
+
+
+def _standard_error(jac: np.ndarray, resid: np.ndarray, dof: int) -> np.ndarray:
+    s2 = float(resid @ resid) / max(dof, 1)
+    cov = s2 * np.linalg.pinv(jac.T @ jac)
+    return np.sqrt(np.maximum(np.diag(cov), 0.0))
+
+
+def _check_level(level: float) -> None:
+    if not (np.isfinite(level) and 0 < level < 1):
+        raise ValueError(f"level = {level!r}: expected a number in (0, 1)")
+
+
+def predict_discriminant(data: ModalData, *, level: float = 0.9) -> Prediction:
+    """Predict lambda_cr as the root of a quadratic fitted to F = (Omega_2^2 - Omega_1^2)^2.
+
+    The flutter-margin extrapolation of Zimmerman and Weissenburger (1964), with the squared
+    frequency separation as the margin (exactly quadratic in the two-mode model).
+    """
+    _check_level(level)
+    _check_data(data, 4)
+    top = float(data.lambdas[-1])
+    x = data.lambdas / top
+    d = data.omega2[:, 1].real - data.omega2[:, 0].real
+    f = d * d
+    scale = float(np.max(np.abs(f))) or 1.0
+    y = f / scale
+    vander = np.vander(x, 3)  # columns x^2, x, 1
+    coef, *_ = np.linalg.lstsq(vander, y, rcond=None)
+    roots = np.roots(coef)
+    real = roots[np.abs(roots.imag) <= 1e-9 * np.abs(roots).max()].real
+    real = np.sort(real[real > 1.0])
+    if real.size == 0:
+        raise ValueError("frequency data: the fitted separation has no root above the data; "
+                         "are the two frequencies approaching?")
+    r = float(real[0])
+    resid = vander @ coef - y
+    dof = x.size - 3
+    s2 = float(resid @ resid) / max(dof, 1)
+    cov = s2 * np.linalg.pinv(vander.T @ vander)
+    slope = 2 * coef[0] * r + coef[1]
+    grad = -np.array([r * r, r, 1.0]) / slope
+    se = float(np.sqrt(max(grad @ cov @ grad, 0.0))) * top
+    lam_cr = r * top
+    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "discriminant",
+                      "quadratic", top, se)
+
+
+def predict(
+    data: ModalData,
+    method: Literal["angle", "discriminant"] = "angle",
+    *,
+    law: Literal["even", "odd", "general"] = "even",
+    level: float = 0.9,
+) -> Prediction:
+    """Predict lambda_cr with ``method`` (``"angle"`` or ``"discriminant"``)."""
+    if method == "angle":
+        return predict_angle(data, law=law, level=level)
+    if method == "discriminant":
+        return predict_discriminant(data, level=level)
+    raise ValueError(f"method = {method!r}: expected one of {METHODS}")
+
+
+def data_lambdas(lambda_top: float, points: int, start: float = 0.5) -> np.ndarray:
+    """``points`` equally spaced pressures from ``start * lambda_top`` to ``lambda_top``.
+
+    Examples
+    --------
+    >>> data_lambdas(100.0, 3).tolist()
+    [50.0, 75.0, 100.0]
+    """
+    if not (np.isfinite(lambda_top) and lambda_top > 0):
+        raise ValueError(f"lambda_top = {lambda_top!r}: expected a positive finite number")
+    if isinstance(points, bool) or not isinstance(points, int | np.integer) or points < 2:
+        raise ValueError(f"points = {points!r}: expected an integer >= 2")
+    if not (np.isfinite(start) and 0 <= start < 1):
+        raise ValueError(f"start = {start!r}: expected a number in [0, 1)")
+    lo = start * lambda_top if start > 0 else lambda_top / points
+    return np.linspace(lo, lambda_top, points)

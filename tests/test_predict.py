@@ -1,0 +1,163 @@
+"""Lead-time predictors: noise-free accuracy, noisy sensors, interval coverage, validation."""
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from panelflutter import assemble, flutter_boundary
+from panelflutter.eigen import pencil
+from panelflutter.predict import (
+    ModalData,
+    data_lambdas,
+    measure,
+    predict,
+    predict_angle,
+    predict_discriminant,
+    sample,
+    sensor_matrix,
+    sensor_positions,
+)
+
+
+def _boundary(p):
+    return flutter_boundary(p, orientation=False).lambda_cr
+
+
+@pytest.mark.parametrize("n", [4, 8, 16, 40])
+def test_angle_noise_free_within_half_percent_ss(n):
+    # done-when target: data up to 70 % of the boundary, within 0.5 % (simply supported)
+    p = pencil(assemble(n, "ss"))
+    lam_cr = _boundary(p)
+    pred = predict_angle(sample(p, data_lambdas(0.7 * lam_cr, 8, start=0.0)))
+    assert abs(pred.lambda_cr / lam_cr - 1) < 0.005
+    assert pred.lead_time == pytest.approx(pred.lambda_cr - 0.7 * lam_cr)
+    assert pred.interval[0] < pred.lambda_cr < pred.interval[1]
+
+
+@pytest.mark.parametrize("bc", ["cc", "cs"])
+def test_angle_other_edges(bc):
+    p = pencil(assemble(6, bc))
+    lam_cr = _boundary(p)
+    pred = predict_angle(sample(p, data_lambdas(0.7 * lam_cr, 8)))
+    assert abs(pred.lambda_cr / lam_cr - 1) < 0.01
+
+
+def test_discriminant_noise_free_and_exact_for_two_modes():
+    # the two-mode model [[w1, l a], [-l a, w2]]: F = (w2 - w1)^2 - 4 a^2 l^2 is exactly
+    # quadratic, so the baseline recovers lambda_cr = (w2 - w1) / (2 a) to rounding
+    w1, w2, a = 1.0, 16.0, 0.05
+    lam = np.linspace(10.0, 100.0, 6)
+    disc = np.sqrt((w2 - w1) ** 2 / 4 - a**2 * lam**2 + 0j)
+    om = np.stack([(w1 + w2) / 2 - disc, (w1 + w2) / 2 + disc], axis=1)
+    data = ModalData(lam, om, np.ones((6, 2, 2)))
+    pred = predict_discriminant(data)
+    assert pred.lambda_cr == pytest.approx((w2 - w1) / (2 * a), rel=1e-10)
+    p = pencil(assemble(8, "ss"))
+    lam_cr = _boundary(p)
+    pred = predict_discriminant(sample(p, data_lambdas(0.7 * lam_cr, 8)))
+    assert abs(pred.lambda_cr / lam_cr - 1) < 0.01
+
+
+def test_angle_two_mode_model_exact():
+    # two-mode model with orthonormal modes and antisymmetric coupling: cos theta = l / l_cr
+    # (module docstring), so the even law holds exactly
+    w1, w2, a = 1.0, 16.0, 0.05
+    lam_cr = (w2 - w1) / (2 * a)
+    lam = np.linspace(20.0, 110.0, 7)
+    shapes = []
+    for x in lam:
+        _, v = np.linalg.eig(np.array([[w1, x * a], [-x * a, w2]]))
+        shapes.append(v.real)
+    data = ModalData(lam, np.zeros((7, 2), complex), np.array(shapes))
+    assert np.degrees(data.angles()) == pytest.approx(np.degrees(np.arccos(lam / lam_cr)))
+    assert predict_angle(data).lambda_cr == pytest.approx(lam_cr, rel=1e-8)
+
+
+def _lqr_stiffness_change(system, lam_design, q, r):
+    """A stand-in LQR design (moments at the rotation DOFs), Eqs. (9)-(14)."""
+    n = system.n_dofs
+    bu = np.eye(n)[:, system.rotation_dofs]
+    minv = np.linalg.inv(system.mass)
+    f = np.block([[np.zeros((n, n)), np.eye(n)],
+                  [-minv @ system.aeroelastic_stiffness(lam_design), np.zeros((n, n))]])
+    b = np.vstack([np.zeros_like(bu), minv @ bu])
+    pr = sla.solve_continuous_are(f, b, q * np.eye(2 * n), r * np.eye(bu.shape[1]))
+    g = -(b.T @ pr) / r
+    return -bu @ g[:, :n]
+
+
+def test_controlled_pencil_general_law():
+    # a weak controller designed at lambda = 0: both predictors work on the controlled pencil
+    s = assemble(4, "ss")
+    p = pencil(s, stiffness_change=_lqr_stiffness_change(s, 0.0, 1.0, 1.0))
+    lam_cr = _boundary(p)
+    data = sample(p, data_lambdas(0.7 * lam_cr, 8))
+    for pred in (predict_angle(data), predict_angle(data, law="general"),
+                 predict_discriminant(data)):
+        assert abs(pred.lambda_cr / lam_cr - 1) < 0.01
+
+
+def test_sensor_matrix_interpolates_hermite():
+    s = assemble(4, "ss")
+    c = sensor_matrix(s, sensor_positions(s, "joints"))
+    v = np.arange(1.0, s.n_dofs + 1)
+    full = s.full_vector(v)
+    assert c @ v == pytest.approx(full[0::2])  # at joints the interpolant is the w DOF
+    # a cubic w = x (1 - x) is represented exactly by Hermite elements
+    x = s.node_positions()
+    w = s.full_vector(np.zeros(s.n_dofs))
+    w[0::2], w[1::2] = x * (1 - x), 1 - 2 * x
+    xs = np.array([0.1, 0.37, 0.8])
+    assert sensor_matrix(s, xs) @ w[s.free_dofs] == pytest.approx(xs * (1 - xs))
+
+
+def test_noisy_sensors_median_error_and_coverage():
+    # done-when target: 1 % noise at 5 sensors, data up to 80 %, 100 seeds:
+    # median error <= 3 % and the 90 % interval covers the truth in >= 85 % of the seeds
+    s = assemble(4, "ss")
+    p = pencil(s)
+    lam_cr = _boundary(p)
+    lam = data_lambdas(0.8 * lam_cr, 12, start=0.0)
+    errors, covered = [], []
+    for seed in range(100):
+        data = measure(p, s, lam, sensors=5, noise=0.01, rng=np.random.default_rng(seed))
+        pred = predict(data, "angle")
+        errors.append(abs(pred.lambda_cr / lam_cr - 1))
+        covered.append(pred.interval[0] <= lam_cr <= pred.interval[1])
+    assert np.median(errors) <= 0.03
+    assert np.mean(covered) >= 0.85
+
+
+def test_measure_is_reproducible_and_does_not_mutate():
+    s = assemble(4, "ss")
+    p = pencil(s)
+    lam = np.array([50.0, 100.0, 150.0, 200.0, 250.0])
+    before = p.base.copy()
+    a = measure(p, s, lam, noise=0.02, rng=np.random.default_rng(3))
+    b = measure(p, s, lam, noise=0.02, rng=np.random.default_rng(3))
+    assert np.array_equal(a.shapes, b.shapes) and np.array_equal(a.omega2, b.omega2)
+    assert np.array_equal(p.base, before)
+    assert a.shapes.shape == (5, 5, 2)
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda d: predict(d, "straight"), "method"),
+        (lambda d: predict_angle(d, law="cubic"), "law"),
+        (lambda d: predict_angle(d, level=1.5), "level"),
+        (lambda d: predict_angle(ModalData(d.lambdas[:2], d.omega2[:2], d.shapes[:2])),
+         "lambdas"),
+    ],
+)
+def test_validation(call, needle):
+    p = pencil(assemble(4, "ss"))
+    data = sample(p, [100.0, 150.0, 200.0, 250.0, 300.0])
+    with pytest.raises(ValueError, match=needle):
+        call(data)
+
+
+@pytest.mark.parametrize("spec", [1, "three", 2.5, True])
+def test_sensor_spec_validation(spec):
+    with pytest.raises(ValueError, match="sensors"):
+        sensor_positions(assemble(4), spec)
