@@ -1,0 +1,256 @@
+"""Time-domain simulation of Eq. (3) with the aerodynamic damping of Eq. (5) and feedback.
+
+The panel obeys
+
+    M Q'' + C Q' + (K + lambda (D / a^3) Ka + Delta K) Q = Bu u,    u = G x = G1 Q + G2 Q',
+
+with the piston-theory damping C = g_a sqrt(D / (rho h a^4)) M (Eq. (5): g_a is the
+nondimensional coefficient of :func:`panelflutter.aero.damping_parameter`, the damping matrix
+being g_a times the consistent mass in the time tau = t sqrt(D / (rho h a^4))), an optional
+constant control stiffness Delta K (e.g. the stiffness-only part -Bu G1 of an LQR design) and an
+optional full-state feedback (Bu, G) (Eqs. (9)-(13)).  In first-order form x = [Q, Q'] and
+
+    x' = F(lambda) x,   F = [[0, I], [-M^-1 (K_lambda + Delta K - Bu G1), -M^-1 (C - Bu G2)]].
+
+**Time unit.**  Time is that of the system: for the nondimensional system of
+:func:`panelflutter.assembly.assemble` (defaults) it is tau = t sqrt(D / (rho h a^4)), for an SI
+system (:func:`panelflutter.assembly.assemble_panel`, where the LQR designs of the control module
+live) it is seconds.  Growth rates are per unit of that time.
+
+At fixed lambda the system is linear time invariant and is stepped exactly with the matrix
+exponential, x(t + h) = expm(F h) x(t).  Along a ramp lambda(t) = lambda_0 + rate t, lambda is
+frozen over blocks of ``hold`` steps at the block's midpoint (exponential midpoint rule, second
+order in the block length; one matrix exponential per block).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from panelflutter.assembly import PanelSystem
+from panelflutter.predict import sensor_matrix
+
+
+@dataclass(frozen=True, eq=False)
+class Feedback:
+    """Full-state feedback u = G x, x = [Q, Q'], through the input matrix Bu.
+
+    Attributes
+    ----------
+    input_matrix : Bu, (n_dofs, n_inputs), in the units of the system.
+    gain : G = [G1 G2], (n_inputs, 2 n_dofs).
+    """
+
+    input_matrix: np.ndarray
+    gain: np.ndarray
+
+    def __post_init__(self) -> None:
+        bu = np.asarray(self.input_matrix)
+        g = np.asarray(self.gain)
+        if bu.ndim != 2:
+            raise ValueError(f"input_matrix: expected a 2-D array, got shape {bu.shape}")
+        if g.shape != (bu.shape[1], 2 * bu.shape[0]):
+            raise ValueError(
+                f"gain: expected shape (n_inputs, 2 n_dofs) = ({bu.shape[1]}, {2 * bu.shape[0]}),"
+                f" got {g.shape}"
+            )
+
+    def stiffness_only(self) -> Feedback:
+        """The feedback without its velocity part (G2 = 0): only Delta K = -Bu G1 acts."""
+        n = self.input_matrix.shape[0]
+        g = self.gain.copy()
+        g[:, n:] = 0.0
+        return Feedback(self.input_matrix, g)
+
+    @property
+    def stiffness_change(self) -> np.ndarray:
+        """Delta K = -Bu G1 (closed loop M Q'' + (K + Delta K) Q - Bu G2 Q' = 0)."""
+        n = self.input_matrix.shape[0]
+        return -self.input_matrix @ self.gain[:, :n]
+
+
+def state_matrix(
+    system: PanelSystem,
+    lam: float,
+    *,
+    damping: float = 0.0,
+    feedback: Feedback | None = None,
+    stiffness_change: np.ndarray | None = None,
+) -> np.ndarray:
+    """First-order matrix F(lambda) of the (closed-loop) panel, in the system's time unit."""
+    n = system.n_dofs
+    k = system.aeroelastic_stiffness(lam)
+    if stiffness_change is not None:
+        k = k + stiffness_change
+    c = damping * np.sqrt(system.frequency_scale) * system.mass
+    if feedback is not None:
+        bu, g = feedback.input_matrix, feedback.gain
+        k = k - bu @ g[:, :n]
+        c = c - bu @ g[:, n:]
+    minv_k = np.linalg.solve(system.mass, k)
+    minv_c = np.linalg.solve(system.mass, c)
+    f = np.zeros((2 * n, 2 * n))
+    f[:n, n:] = np.eye(n)
+    f[n:, :n] = -minv_k
+    f[n:, n:] = -minv_c
+    return f
+
+
+def eigen_growth_rate(
+    system: PanelSystem,
+    lam: float,
+    *,
+    damping: float = 0.0,
+    feedback: Feedback | None = None,
+    stiffness_change: np.ndarray | None = None,
+) -> float:
+    """The largest real part of the eigenvalues of F(lambda): the predicted growth rate."""
+    f = state_matrix(system, lam, damping=damping, feedback=feedback,
+                     stiffness_change=stiffness_change)
+    return float(np.max(np.linalg.eigvals(f).real))
+
+
+@dataclass(frozen=True, eq=False)
+class Response:
+    """A simulated response.
+
+    Attributes
+    ----------
+    t : (T,) times (system time unit).
+    lambdas : (T,) lambda at each time.
+    state : (T, 2 n) x = [Q, Q'].
+    x : (X,) positions along the panel of ``shapes``.
+    shapes : (T, X) deflection w(x, t) (animation-ready frames).
+    inputs : (T, n_inputs) u(t) (empty second axis without feedback).
+    energy_matrix : (2 n, 2 n) blockdiag(K, M), E = x^T S x for :meth:`growth_rate`.
+    """
+
+    t: np.ndarray
+    lambdas: np.ndarray
+    state: np.ndarray
+    x: np.ndarray
+    shapes: np.ndarray
+    inputs: np.ndarray
+    energy_matrix: np.ndarray
+
+    def deflection(self, x: float) -> np.ndarray:
+        """w(x, t) at one position (by interpolation between the ``shapes`` points)."""
+        if not (self.x[0] <= x <= self.x[-1]):
+            raise ValueError(f"x = {x!r}: expected a position in [{self.x[0]:g}, {self.x[-1]:g}]")
+        return np.array([np.interp(x, self.x, frame) for frame in self.shapes])
+
+    def growth_rate(self, fraction: float = 0.5) -> float:
+        """Measured growth rate: the slope of log sqrt(E(t)) over the last ``fraction`` of t.
+
+        E = Q^T K Q + Q'^T M Q' is the mechanical energy (times 2) with the structural K and M
+        recorded in ``energy_matrix``; for one mode it oscillates much less than ||x||, and a
+        least-squares slope over many periods leaves the growth rate of the dominant mode
+        (compare :func:`eigen_growth_rate`).
+        """
+        if not (0 < fraction <= 1):
+            raise ValueError(f"fraction = {fraction!r}: expected a number in (0, 1]")
+        k0 = int((1 - fraction) * (self.t.size - 1))
+        x = self.state[k0:]
+        energy = np.einsum("ti,ij,tj->t", x, self.energy_matrix, x)
+        slope = np.polyfit(self.t[k0:], 0.5 * np.log(energy), 1)[0]
+        return float(slope)
+
+
+def initial_disturbance(system: PanelSystem, amplitude: float = 1e-3) -> np.ndarray:
+    """x0 = [Q0, 0] with Q0 the sum of the two lowest in-vacuo modes, max |w| = amplitude a."""
+    w, v = sla.eigh(system.stiffness, system.mass)
+    q0 = v[:, 0] / np.max(np.abs(v[:, 0])) + v[:, 1] / np.max(np.abs(v[:, 1]))
+    c = sensor_matrix(system, np.linspace(0, system.length, 101))
+    q0 = q0 * amplitude * system.length / np.max(np.abs(c @ q0))
+    return np.concatenate([q0, np.zeros_like(q0)])
+
+
+def simulate(
+    system: PanelSystem,
+    *,
+    lam: float | None = None,
+    ramp: tuple[float, float] | None = None,
+    duration: float,
+    steps: int = 2000,
+    damping: float | Callable[[float], float] = 0.0,
+    feedback: Feedback | None = None,
+    stiffness_change: np.ndarray | None = None,
+    initial: np.ndarray | None = None,
+    points: int = 41,
+    hold: int = 10,
+) -> Response:
+    """Simulate the panel from an initial disturbance at fixed ``lam`` or along a ``ramp``.
+
+    Parameters
+    ----------
+    system : the assembled panel (nondimensional or SI; see the module docstring for time).
+    lam : fixed lambda (linear time-invariant, exact matrix-exponential steps).
+    ramp : (lambda_start, lambda_end) reached linearly over ``duration``.
+    duration : simulated time (system time unit).
+    steps : number of time steps.
+    damping : g_a of Eq. (5), a number or a function of lambda (g_a is proportional to q).
+    feedback : full-state feedback (Bu, G), or None.
+    stiffness_change : a constant Delta K (e.g. ``feedback.stiffness_change`` alone).
+    initial : x0 = [Q0, Q0'] (default :func:`initial_disturbance`).
+    points : number of positions for the ``shapes`` frames.
+    hold : steps per block of frozen lambda along a ramp.
+    """
+    if (lam is None) == (ramp is None):
+        raise ValueError("lam, ramp: expected exactly one of a fixed lambda or a ramp")
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration = {duration!r}: expected a positive finite number")
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise ValueError(f"steps = {steps!r}: expected an integer >= 1")
+    if isinstance(hold, bool) or not isinstance(hold, int | np.integer) or hold < 1:
+        raise ValueError(f"hold = {hold!r}: expected an integer >= 1")
+    n = system.n_dofs
+    x0 = initial_disturbance(system) if initial is None else np.asarray(initial, dtype=float)
+    if x0.shape != (2 * n,):
+        raise ValueError(f"initial: expected shape ({2 * n},), got {x0.shape}")
+    g_a = damping if callable(damping) else (lambda _lam, d=float(damping): d)
+    t = np.linspace(0.0, duration, steps + 1)
+    h = duration / steps
+    if lam is not None:
+        lams = np.full(t.shape, float(lam))
+    else:
+        assert ramp is not None  # for mypy; validated above
+        lams = ramp[0] + (ramp[1] - ramp[0]) * t / duration
+    states = np.empty((steps + 1, 2 * n))
+    states[0] = x0
+
+    def step_matrix(lam_mid: float) -> np.ndarray:
+        f = state_matrix(system, lam_mid, damping=g_a(lam_mid), feedback=feedback,
+                         stiffness_change=stiffness_change)
+        return sla.expm(f * h)
+
+    if lam is not None:
+        phi = step_matrix(float(lam))
+        for k in range(steps):
+            states[k + 1] = phi @ states[k]
+    else:
+        for k0 in range(0, steps, hold):
+            k1 = min(k0 + hold, steps)
+            phi = step_matrix(0.5 * (lams[k0] + lams[k1]))
+            for k in range(k0, k1):
+                states[k + 1] = phi @ states[k]
+    return _response(system, t, lams, states, feedback, points)
+
+
+def _response(
+    system: PanelSystem,
+    t: np.ndarray,
+    lams: np.ndarray,
+    states: np.ndarray,
+    feedback: Feedback | None,
+    points: int,
+) -> Response:
+    xs = np.linspace(0.0, system.length, points)
+    c = sensor_matrix(system, xs)
+    shapes = states[:, : system.n_dofs] @ c.T
+    inputs = (states @ feedback.gain.T) if feedback is not None else np.zeros((t.size, 0))
+    energy = sla.block_diag(system.stiffness, system.mass)
+    return Response(t, lams, states, xs, shapes, inputs, energy)

@@ -1,0 +1,220 @@
+"""Acting on the lead time: predict flutter during a ramp and switch the controller on in time.
+
+During a slow ramp lambda(t) the supervisor samples the two lowest modes of the (uncontrolled)
+panel every ``spacing`` in lambda (from the model, or from noisy sensors), predicts the boundary
+with :func:`panelflutter.predict.predict` from the latest samples, and as soon as the predicted
+margin (lambda_low - lambda) / lambda_low falls below ``threshold`` (lambda_low the lower end of
+the prediction interval, the cautious choice) it asks the controller factory for a design at
+``design_factor * lambda_cr_predicted`` and switches the feedback u = G x on.  With
+``schedule=True`` the design is renewed every ``spacing`` thereafter at
+``max(design pressure, lambda + spacing)`` (gain scheduling for the coming pressure).
+
+The panel is simulated throughout (:mod:`panelflutter.simulate`, exponential midpoint steps); it
+is declared fluttering once its state norm has grown by ``flutter_growth`` over its lowest value
+so far (a linear panel below its boundary only decays, at g_a / 2 with aerodynamic damping).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import scipy.linalg as sla
+
+from panelflutter.assembly import PanelSystem
+from panelflutter.eigen import Pencil, pencil
+from panelflutter.predict import Prediction, measure, predict, sample
+from panelflutter.simulate import Feedback, initial_disturbance, state_matrix
+
+#: A controller factory: design pressure -> Feedback, or any object with ``input_matrix`` and
+#: ``gain`` (such as the control module's LQRDesign).
+ControllerFactory = Callable[[float], Any]
+
+
+def as_feedback(design: Any) -> Feedback:
+    """A :class:`Feedback` from a factory's result (Feedback, or an object with Bu and G)."""
+    if isinstance(design, Feedback):
+        return design
+    try:
+        return Feedback(np.asarray(design.input_matrix), np.asarray(design.gain))
+    except AttributeError:
+        raise ValueError(
+            f"controller: expected a Feedback or an object with input_matrix and gain, "
+            f"got {type(design).__name__}"
+        ) from None
+
+
+@dataclass(frozen=True, eq=False)
+class SupervisorResult:
+    """The outcome of a supervised ramp.
+
+    Attributes
+    ----------
+    switch_lambda : lambda at switch-on (None if control never switched on).
+    prediction : the prediction that triggered the switch (None if none did).
+    design_lambda : the design pressure of the first controller.
+    lead_time : lambda_cr_predicted - switch_lambda (None if no switch).
+    lambda_max_stable : largest lambda reached without flutter.
+    fluttered : whether the panel fluttered during the ramp.
+    peak_input : largest |u| of the feedback (system units: force / moment per DOF).
+    peak_voltage : largest |V| from ``voltage`` (None without it).
+    max_growth_rate : largest real part of the frozen closed-loop eigenvalues along the ramp.
+    t, lambdas, norm : the time history of the state norm (for plots).
+    predictions : (lambda, Prediction) pairs made along the ramp.
+    """
+
+    switch_lambda: float | None
+    prediction: Prediction | None
+    design_lambda: float | None
+    lead_time: float | None
+    lambda_max_stable: float
+    fluttered: bool
+    peak_input: float
+    peak_voltage: float | None
+    max_growth_rate: float
+    t: np.ndarray
+    lambdas: np.ndarray
+    norm: np.ndarray
+    predictions: tuple[tuple[float, Prediction], ...]
+
+
+def supervise(
+    system: PanelSystem,
+    controller: ControllerFactory,
+    *,
+    ramp: tuple[float, float],
+    duration: float,
+    steps: int = 4000,
+    damping: float | Callable[[float], float] = 0.0,
+    spacing: float | None = None,
+    points: int = 12,
+    threshold: float = 0.1,
+    design_factor: float = 1.3,
+    schedule: bool = False,
+    method: Literal["angle", "discriminant"] = "angle",
+    noise: float = 0.0,
+    sensors: int | str = 5,
+    rng: np.random.Generator | None = None,
+    flutter_growth: float = 100.0,
+    voltage: Callable[[np.ndarray], np.ndarray] | None = None,
+    base: Pencil | None = None,
+    hold: int = 10,
+) -> SupervisorResult:
+    """Run a supervised ramp ``ramp = (lambda_start, lambda_end)`` over ``duration``.
+
+    Parameters
+    ----------
+    system : the panel (nondimensional or SI; time unit as in :mod:`panelflutter.simulate`).
+    controller : factory lambda_design -> Feedback (or an LQR design object).
+    ramp, duration, steps : the ramp and its time discretisation.
+    damping : g_a of Eq. (5) (a number or a function of lambda).
+    spacing : lambda between two modal samples (default 2 % of the ramp's end).
+    points : number of latest samples used by a prediction (>= 5).
+    threshold : switch when the predicted relative margin falls below it.
+    design_factor : the controller is designed at ``design_factor * lambda_cr_predicted``.
+    schedule : renew the design every ``spacing`` after switch-on.
+    method : predictor (``"angle"`` or ``"discriminant"``).
+    noise, sensors, rng : measure the modes at sensors with this noise (0: exact model data).
+    flutter_growth : growth of the state norm over its minimum that counts as flutter.
+    voltage : maps the inputs u (T, m) to actuator voltages (e.g. the control module's).
+    base : the uncontrolled pencil (default ``pencil(system)``).
+    hold : steps per block of frozen lambda and feedback (one matrix exponential per block);
+        samples, predictions and switching happen at block starts.
+    """
+    lam0, lam1 = (float(v) for v in ramp)
+    if not (np.isfinite(lam0) and np.isfinite(lam1) and 0 <= lam0 < lam1):
+        raise ValueError(f"ramp = {ramp!r}: expected 0 <= lambda_start < lambda_end")
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration = {duration!r}: expected a positive finite number")
+    if not (0 < threshold < 1):
+        raise ValueError(f"threshold = {threshold!r}: expected a number in (0, 1)")
+    if not (design_factor >= 1):
+        raise ValueError(f"design_factor = {design_factor!r}: expected a number >= 1")
+    if isinstance(points, bool) or not isinstance(points, int) or points < 5:
+        raise ValueError(f"points = {points!r}: expected an integer >= 5")
+    dl = 0.02 * lam1 if spacing is None else float(spacing)
+    if not (np.isfinite(dl) and dl > 0):
+        raise ValueError(f"spacing = {spacing!r}: expected a positive number")
+    if isinstance(hold, bool) or not isinstance(hold, int) or hold < 1:
+        raise ValueError(f"hold = {hold!r}: expected an integer >= 1")
+    p = pencil(system) if base is None else base
+    g_a = damping if callable(damping) else (lambda _lam, d=float(damping): d)
+    h = duration / steps
+    t = np.linspace(0.0, duration, steps + 1)
+    lams = lam0 + (lam1 - lam0) * t / duration
+    x = initial_disturbance(system)
+    norms = np.empty(t.size)
+    norms[0] = np.linalg.norm(x)
+    samples: list[tuple[float, np.ndarray, np.ndarray, np.ndarray | None]] = []
+    predictions: list[tuple[float, Prediction]] = []
+    next_sample = lam0 if lam0 > 0 else dl
+    fb: Feedback | None = None
+    switch = design = None
+    trigger: Prediction | None = None
+    next_design = np.inf
+    peak_u = 0.0
+    peak_v: float | None = None if voltage is None else 0.0
+    growth_max = -np.inf
+    lowest = norms[0]
+    fluttered = False
+    lam_stable = lam0
+    for k0 in range(0, steps, hold):
+        k1 = min(k0 + hold, steps)
+        lam_k = float(lams[k0])
+        if fb is None and lam_k >= next_sample:
+            d = (measure(p, system, [lam_k], sensors=sensors, noise=noise, rng=rng)
+                 if noise > 0 else sample(p, [lam_k]))
+            samples.append((lam_k, d.omega2[0], d.shapes[0], d.weight))
+            next_sample += dl
+            if len(samples) >= 5:
+                pred = _predict(samples[-points:], method)
+                if pred is not None:
+                    predictions.append((lam_k, pred))
+                    low = pred.interval[0]
+                    if low > lam_k and (low - lam_k) / low < threshold:
+                        trigger, switch = pred, lam_k
+                        design = max(design_factor * pred.lambda_cr, lam_k + dl)
+                        fb = as_feedback(controller(design))
+                        next_design = lam_k + dl
+        elif fb is not None and schedule and lam_k >= next_design:
+            fb = as_feedback(controller(max(design or 0.0, lam_k + dl)))
+            next_design += dl
+        lam_mid = 0.5 * (lams[k0] + lams[k1])
+        f = state_matrix(system, lam_mid, damping=g_a(lam_mid), feedback=fb)
+        growth_max = max(growth_max, float(np.max(np.linalg.eigvals(f).real)))
+        phi = sla.expm(f * h)
+        for k in range(k0, k1):
+            x = phi @ x
+            norms[k + 1] = np.linalg.norm(x)
+            if fb is not None:
+                u = fb.gain @ x
+                peak_u = max(peak_u, float(np.max(np.abs(u))))
+                if voltage is not None:
+                    peak_v = max(peak_v or 0.0, float(np.max(np.abs(voltage(u[None, :])))))
+            lowest = min(lowest, norms[k + 1])
+            if norms[k + 1] > flutter_growth * lowest:
+                fluttered = True
+                norms[k + 2:] = np.nan
+                break
+            lam_stable = float(lams[k + 1])
+        if fluttered:
+            break
+    lead = None if trigger is None or switch is None else trigger.lambda_cr - switch
+    return SupervisorResult(switch, trigger, design, lead, lam_stable, fluttered, peak_u, peak_v,
+                            growth_max, t, lams, norms, tuple(predictions))
+
+
+def _predict(
+    samples: list[tuple[float, np.ndarray, np.ndarray, np.ndarray | None]], method: str
+) -> Prediction | None:
+    from panelflutter.predict import ModalData
+
+    lam = np.array([s[0] for s in samples])
+    data = ModalData(lam, np.array([s[1] for s in samples]), np.array([s[2] for s in samples]),
+                     samples[-1][3])
+    try:
+        return predict(data, method)  # type: ignore[arg-type]
+    except ValueError:
+        return None
