@@ -12,6 +12,8 @@ import click
 
 from panelflutter import __version__
 from panelflutter.cli.core import boundary, sweep_command
+from panelflutter.cli.predict import predict_command
+from panelflutter.cli.simulate import simulate_command
 from panelflutter.flutter import NoInstabilityError
 
 
@@ -23,6 +25,8 @@ def cli() -> None:
 
 cli.add_command(boundary)
 cli.add_command(sweep_command)
+cli.add_command(predict_command)
+cli.add_command(simulate_command)
 
 
 def main(argv: list[str] | None = None) -> int:

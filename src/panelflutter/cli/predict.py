@@ -1,0 +1,90 @@
+"""``panelflutter predict``: the flutter boundary predicted from sub-critical modal data.
+
+Control options (``--layout``, ``--ac``, ``--q``) are not offered yet: they need the control
+module (issue 3), which is not on main; the library predictors already take any pencil,
+including ``pencil(system, stiffness_change=Delta K)``.
+"""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from panelflutter.assembly import assemble
+from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
+from panelflutter.eigen import pencil
+from panelflutter.flutter import flutter_boundary
+from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, sample
+
+
+@click.command("predict")
+@elements_option()
+@bc_option
+@click.option("--upto", type=FiniteFloat(0.0, strict=True), required=True,
+              help="Largest lambda of the data, as a fraction of the true boundary (0 < f < 1).")
+@click.option("--points", type=click.IntRange(min=5), default=12, show_default=True,
+              help="Number of sub-critical lambda values.")
+@click.option("--start", type=FiniteFloat(0.0), default=0.0, show_default=True,
+              help="First lambda as a fraction of the largest (0: top / points).")
+@click.option("--noise", type=FiniteFloat(0.0), default=0.0, show_default=True,
+              help="Relative mode-shape noise (0.01 = 1 %); > 0 implies sensors.")
+@click.option("--frequency-noise", type=FiniteFloat(0.0), default=None,
+              help="Relative noise on the frequencies Omega [default: noise / 10].")
+@click.option("--sensors", default=None,
+              help="Sensors: a number K of equally spaced points, or 'joints' "
+              "[default: exact model vectors, or 5 sensors with --noise].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
+@click.option("--method", type=click.Choice(METHODS), default="angle", show_default=True)
+@click.option("--law", type=click.Choice(LAWS), default="even", show_default=True,
+              help="Angle law (see panelflutter.predict).")
+@click.option("--level", type=FiniteFloat(0.0, strict=True), default=0.9, show_default=True,
+              help="Confidence level of the interval.")
+@json_option
+def predict_command(
+    elements: int, bc: str, upto: float, points: int, start: float, noise: float,
+    frequency_noise: float | None, sensors: str | None, seed: int, method: str, law: str,
+    level: float, as_json: bool,
+) -> None:
+    """Predict lambda_cr from the two lowest modes at POINTS lambdas up to UPTO x lambda_cr."""
+    if not upto < 1:
+        raise click.BadParameter(f"{upto!r}: expected a fraction < 1", param_hint="--upto")
+    system = assemble(elements, bc)
+    p = pencil(system)
+    true = flutter_boundary(p, orientation=False)
+    lam = data_lambdas(upto * true.lambda_cr, points, start)
+    if sensors is None and noise == 0 and frequency_noise is None:
+        data = sample(p, lam)
+        where = "model"
+    else:
+        spec = sensors or "5"
+        data = measure(p, system, lam, sensors=spec, noise=noise,
+                       frequency_noise=frequency_noise, rng=np.random.default_rng(seed))
+        where = spec
+    pred = predict(data, method, law=law, level=level)  # type: ignore[arg-type]
+    rel = pred.lambda_cr / true.lambda_cr - 1
+    if as_json:
+        echo_json({
+            "lambda_cr_predicted": pred.lambda_cr,
+            "interval": list(pred.interval),
+            "lambda_cr_true": true.lambda_cr,
+            "relative_error": rel,
+            "lead_time": pred.lead_time,
+            "method": method,
+            "law": pred.law,
+            "level": level,
+            "standard_error": pred.standard_error,
+            "lambda_top": pred.lambda_top,
+            "points": points,
+            "sensors": where,
+            "noise": noise,
+            "seed": seed,
+            "elements": elements,
+            "bc": bc,
+        })
+    else:
+        click.echo(
+            f"predicted lambda_cr = {pred.lambda_cr:.6g} "
+            f"({100 * level:g} % interval [{pred.interval[0]:.6g}, {pred.interval[1]:.6g}]) "
+            f"by {method}; true {true.lambda_cr:.6g}, error {100 * rel:+.3f} %, "
+            f"lead time {pred.lead_time:.4g} from data up to {pred.lambda_top:.6g}"
+        )
