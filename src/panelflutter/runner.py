@@ -46,6 +46,7 @@ def _boundary(case: Case, spec: BoundarySpec) -> dict[str, Any]:
         "lambda_orientation": b.lambda_orientation,
         **common,
         "solves": b.solves,
+        "method": b.method,
     }
     if spec.damping is not None:
         out |= {"damping": spec.damping,
