@@ -221,3 +221,41 @@ def test_full_closed_loop_boundary_is_damped_by_g2():
     ev = np.linalg.eigvals(closed_loop_matrix(s, d, full.lambda_cr))
     assert np.max(ev.real / np.abs(ev)) == pytest.approx(GROWTH_RTOL, rel=1e-6)
     assert full.lambda_lower == 0.0
+
+
+def test_riccati_failure_names_the_modes_and_a_remedy(monkeypatch):
+    # a Riccati solve that fails (e.g. a Hamiltonian with eigenvalues on the imaginary axis when
+    # a mode is nearly unreachable) must say which modes and what to do, not only scipy's words
+    import numpy as np
+
+    import panelflutter.control as control
+    from panelflutter.assembly import assemble
+
+    def fail(*args, **kwargs):
+        raise np.linalg.LinAlgError("Failed to find a finite solution.")
+
+    monkeypatch.setattr(control.sla, "solve_continuous_are", fail)
+    system = assemble(4, "ss")
+    with pytest.raises(ValueError) as info:
+        control.design_lqr(system, control.actuator_layout("all", 4, "joint"), 300.0, 1.0, 1.0,
+                           weight_units="system")
+    msg = str(info.value)
+    assert "no stabilising solution" in msg and "A_c = 300" in msg
+    assert "least controllable modes: " in msg and "Omega^2 = " in msg and "remedy: " in msg
+
+
+def test_controllability_measure_finds_the_unreachable_patch_mode():
+    from panelflutter.assembly import assemble
+    from panelflutter.control import (
+        actuator_layout,
+        controllability,
+        input_matrix,
+        uncontrollable_modes,
+    )
+
+    system = assemble(4, "ss")
+    bu = input_matrix(system, actuator_layout("all", 4, "patch"))
+    omega2, measure = controllability(system, bu, 0.0)
+    lost = uncontrollable_modes(system, bu, 0.0)
+    assert [m.mode for m in lost] == [int(i) + 1 for i in (measure < 1e-8).nonzero()[0]]
+    assert measure.min() < 1e-8 < sorted(measure)[1]

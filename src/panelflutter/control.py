@@ -316,6 +316,38 @@ def uncontrollable_modes(
     return out
 
 
+def controllability(
+    system: PanelSystem, bu: np.ndarray, design_pressure: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """PBH measure |z^H Bu| / (|z| |Bu|) of every structural mode of the design model.
+
+    Returns ``(omega2, measure)``, both in ascending Re Omega^2 (mode k + 1 at index k); a
+    measure near 0 means the actuators barely reach the mode (see :func:`uncontrollable_modes`).
+    """
+    k = system.aeroelastic_stiffness(design_pressure)
+    mu, zl = sla.eig(k, system.mass, left=True, right=False)
+    omega2 = mu / system.frequency_scale
+    order = np.lexsort((omega2.imag, omega2.real))
+    to_nd = np.where(system.free_dofs % 2 == 0, system.length, 1.0)
+    z = zl[:, order] * to_nd[:, None]
+    measure = np.linalg.norm(z.conj().T @ bu, axis=1) / (
+        np.linalg.norm(z, axis=0) * np.linalg.norm(bu))
+    return omega2[order], measure
+
+
+def _weakest_modes(system: PanelSystem, bu: np.ndarray, design_pressure: float,
+                   count: int = 3) -> str:
+    """One line naming the least controllable modes and what to do about them."""
+    omega2, measure = controllability(system, bu, design_pressure)
+    idx = np.argsort(measure)[:count]
+    names = ", ".join(f"{i + 1} (Omega^2 = {omega2[i].real:.6g}"
+                      + (f"{omega2[i].imag:+.3g}j" if abs(omega2[i].imag) > 0 else "")
+                      + f", controllability {measure[i]:.2g})" for i in idx)
+    return (f"least controllable modes: {names}; remedy: actuate the elements where these "
+            "modes bend, use the joint actuator model, design at another A_c, or raise r "
+            "(or lower q) to condition the Riccati equation")
+
+
 @dataclass(frozen=True, eq=False)
 class UncontrollableMode:
     """A structural mode the actuators cannot reach.
@@ -427,12 +459,26 @@ def design_lqr(
         )
     if lost:
         basis, projector = _controllable_subspace(lost, scale, system.mass)
-        p_r, g_r, residual = lqr(basis.T @ f_d @ basis, basis.T @ b_d, q, r)
+        try:
+            p_r, g_r, residual = lqr(basis.T @ f_d @ basis, basis.T @ b_d, q, r)
+        except ValueError as exc:
+            raise ValueError(
+                f"{exc} on the controllable subspace at A_c = {design_pressure:g}, q = {q:g}, "
+                f"r = {r:g} for layout = {layout.elements} ({layout.model}); "
+                f"{_weakest_modes(system, bu, design_pressure)}"
+            ) from None
         p_d = basis @ p_r @ basis.T
         g_d = g_r @ basis.T @ projector
         closed_r = np.linalg.eigvals(basis.T @ (f_d + b_d @ g_d) @ basis)
     else:
-        p_d, g_d, residual = lqr(f_d, b_d, q, r)
+        try:
+            p_d, g_d, residual = lqr(f_d, b_d, q, r)
+        except ValueError as exc:
+            raise ValueError(
+                f"{exc} at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} for layout = "
+                f"{layout.elements} ({layout.model}); "
+                f"{_weakest_modes(system, bu, design_pressure)}"
+            ) from None
         closed_r = None
     g = g_d * scale[None, :] / c
     n = system.n_dofs
@@ -444,7 +490,7 @@ def design_lqr(
         raise ValueError(
             f"the LQR at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} does not stabilise the "
             f"design model (max Re(s) = {np.max(closed.real):.3g}); the Riccati solve is "
-            "ill-conditioned for these weights"
+            f"ill-conditioned for these weights; {_weakest_modes(system, bu, design_pressure)}"
         )
     return LQRDesign(
         gain=g, stiffness_gain=g1, velocity_gain=g2, riccati=p_d, input_matrix=bu,
