@@ -64,14 +64,16 @@ def test_bad_quantities(value, kind, needle):
 def test_physical_case_converts_to_model_values():
     case = parse_case(PHYSICAL)
     panel = case.panel.to_panel()
-    assert panel.length == 0.3048 and panel.thickness == pytest.approx(0.00127, rel=1e-15)
+    assert panel.length == pytest.approx(0.3048, rel=1e-15)
+    assert panel.thickness == pytest.approx(0.00127, rel=1e-15)
     assert panel.material.youngs_modulus == pytest.approx(6.894757293168361e10, rel=1e-14)
     assert panel.material.density == pytest.approx(267172.3794550331, rel=1e-14)
     assert panel.bc.code == "ss"
     # the full input in SI, for the provenance of the results
     data = case.as_input()
-    assert data["panel"]["length"] == 0.3048 and data["boundary"] == {"lambda_max": 5000.0}
-    assert case.panel.system().n_dofs == 8 and case.panel.system().length == 0.3048
+    assert data["panel"]["length"] == pytest.approx(0.3048, rel=1e-15)
+    assert data["boundary"] == {"lambda_max": 5000.0}
+    assert case.panel.system().n_dofs == 8 and case.panel.system().length == panel.length
 
 
 def test_lambda_from_q_and_mach_uses_eq6():

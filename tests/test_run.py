@@ -8,6 +8,7 @@ import pytest
 
 from panelflutter import __version__
 from panelflutter.cli import main
+from panelflutter.paper import DEFAULT_CALIBRATION, PAPER_ROWS, compute_row
 
 EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.toml"))
 
@@ -45,20 +46,28 @@ def test_paper_example_matches_the_commands(capsys):
     direct = json.loads(out)
     assert {k: res["boundary"][k] for k in direct} == direct
     assert res["boundary"]["lambda_cr"] == pytest.approx(342.347255, rel=1e-8)
-    code, out, _ = run(
-        capsys,
-        "sweep",
-        "-n",
-        "4",
-        "--lambda-max",
-        "500",
-        "--points",
-        "51",
-        "--modes",
-        "4",
-        "--json",
-    )
+    sweep_args = ["-n", "4", "--lambda-max", "500", "--points", "51", "--modes", "4", "--json"]
+    code, out, _ = run(capsys, "sweep", *sweep_args)
     assert json.loads(out) == res["sweep"]
+    # Table 1 as the paper study computes it (panelflutter.paper, the calibrated defaults)
+    ctrl = res["control"]
+    rows = [r for r in PAPER_ROWS if r.table == 1]
+    ref = {(r.design_pressure, r.q): compute_row(r) for r in rows}
+    unc = ref.pop((None, None))
+    assert ctrl["lambda_cr_uncontrolled"] == pytest.approx(unc.lambda_cr, rel=1e-12)
+    assert [(c["design_pressure"], c["q"]) for c in ctrl["controllers"]] == list(ref)
+    assert res["boundary"]["lambda_cr"] == pytest.approx(unc.lambda_cr, rel=1e-12)
+    for c in ctrl["controllers"]:
+        row = ref[(c["design_pressure"], c["q"])]
+        assert c["r"] == DEFAULT_CALIBRATION.r
+        assert c["actuator_model"] == DEFAULT_CALIBRATION.actuator_model
+        # The inputs differ from paper.py's in the last bit (pint's psi vs its own factor), and
+        # the patch designs at A_c = 0 (one uncontrollable mode excluded, Riccati residual ~1e-8)
+        # amplify that to ~1e-7; the others agree to ~1e-10.
+        assert c["lambda_cr"] == pytest.approx(row.lambda_cr, rel=1e-6)
+        assert c["lambda_orientation"] == pytest.approx(row.lambda_orientation, rel=1e-6)
+        assert c["lambda_cr_full"] == pytest.approx(row.lambda_cr_full, rel=1e-6)
+        assert c["mode_pair"] == list(row.mode_pair) and c["kind"] == row.kind
 
 
 def test_physical_results(capsys, tmp_path):
@@ -101,7 +110,8 @@ def test_result_file_is_reproducible_and_has_provenance(capsys, tmp_path):
     data = json.loads(a)
     prov = data["provenance"]
     assert prov["version"] == __version__ and prov["command"] == "run"
-    assert prov["input"]["panel"]["length"] == 0.3048  # the full input, in SI
+    # the full input, in SI
+    assert prov["input"]["panel"]["length"] == pytest.approx(4.27 * 0.0254, rel=1e-15)
     assert "created" not in json.dumps(data)  # no timestamps inside the numerical content
     side = json.loads((outs[0] / "results.json.provenance.json").read_text())
     assert side["sha256"] == hashlib.sha256(a).hexdigest()

@@ -18,7 +18,7 @@ Examples
 ... material = {youngs_modulus = "10e6 psi", poisson_ratio = 0.3, density = 2700}
 ... [boundary]
 ... ''')
->>> case.panel.to_panel().length
+>>> round(case.panel.to_panel().length, 12)
 0.3048
 >>> parse_case('[panel]\\nelements = 0\\n[boundary]\\n')
 Traceback (most recent call last):
@@ -46,11 +46,12 @@ from pydantic import (
 
 from panelflutter.aero import PISTON_THEORY_MIN_ACCURATE_MACH, pressure_parameter
 from panelflutter.assembly import PanelSystem, assemble, assemble_panel
+from panelflutter.control import ActuatorLayout, actuator_layout
 from panelflutter.model import BoundaryConditions, Flow, Material, Panel
 from panelflutter.units import SI_UNITS, to_si
 
 #: The analyses a case can hold, in the order ``panelflutter run`` performs them.
-ANALYSES = ("boundary", "sweep")
+ANALYSES = ("boundary", "sweep", "control")
 
 
 class ConfigError(ValueError):
@@ -185,6 +186,45 @@ class SweepSpec(_Section):
         "euclidean", description="Scalar product of the angle (Eqs. (7)-(8)).")
 
 
+class ControlSpec(_Section):
+    """``[control]`` (or ``[[control]]``, one per controller): the LQR of Eqs. (9)-(14).
+
+    The regulator is designed on the structural model at the design pressure A_c and the
+    boundary of the controlled panel is found as ``panelflutter control`` does: with the
+    stiffness change Delta K only (as in the paper) and, with ``full``, for the full closed loop
+    with the velocity feedback G2.  Needs a physical panel (the weights are in the paper's
+    inch-lbf units) unless ``weight_units = "system"``.
+    """
+
+    layout: str | list[int] = Field(
+        "all", description="Actuated elements: all, interior, ends, or a list such as [1, 4].")
+    actuator_model: Literal["joint", "patch"] = Field(
+        "joint", description="joint: one moment input per touched joint (Eq. (15)); patch: "
+        "equal and opposite moments at the element's two joints.")
+    design_pressure: float = Field(ge=0, description="A_c: the lambda the LQR is designed at.")
+    q: float = Field(gt=0, description="State weight, Q = q I (Eq. (10)).")
+    r: float = Field(gt=0, description="Control weight, R = r I (Eq. (10)).")
+    weight_units: Literal["in-lbf", "system"] = Field(
+        "in-lbf", description="Units q and r apply to: the paper's inch-lbf, or the system's.")
+    lambda_max: float = Field(3000.0, gt=0, description="Search limit for the boundary.")
+    step: float = Field(5.0, gt=0, description="Scan step of the boundary search.")
+    full: bool = Field(True, description="Also the boundary of the full closed loop (with G2).")
+
+    @field_validator("layout", mode="before")
+    @classmethod
+    def _layout(cls, v: Any) -> Any:
+        ok = isinstance(v, str) or (
+            isinstance(v, list) and v and all(isinstance(e, int) and not isinstance(e, bool)
+                                              for e in v))
+        if not ok:
+            raise ValueError("expected 'all', 'interior', 'ends' or a list of element numbers")
+        return v
+
+
+def _listify(v: Any) -> Any:
+    return [v] if isinstance(v, Mapping) else v
+
+
 class Case(_Section):
     """A case file: the panel, optionally the flow, and at least one analysis section."""
 
@@ -193,6 +233,8 @@ class Case(_Section):
     flow: FlowSpec | None = None
     boundary: BoundarySpec | None = None
     sweep: SweepSpec | None = None
+    control: Annotated[list[ControlSpec], BeforeValidator(_listify)] | None = Field(
+        None, description="One table, or an array of tables, of controllers.")
 
     @model_validator(mode="after")
     def _consistent(self) -> Case:
@@ -202,7 +244,22 @@ class Case(_Section):
             if not self.panel.physical:
                 raise ValueError("flow.dynamic_pressure needs a physical panel (length, "
                                  "thickness, material); give flow.lambda instead")
+        for i, c in enumerate(self.control or ()):
+            if not self.panel.physical and c.weight_units != "system":
+                raise ValueError(
+                    f"control[{i}]: the weights are in the paper's inch-lbf units, which need a "
+                    "physical panel (length, thickness, material); or set weight_units = "
+                    "'system'")
+            try:
+                self.layout(i)
+            except ValueError as exc:
+                raise ValueError(f"control[{i}].{exc}") from None
         return self
+
+    def layout(self, i: int = 0) -> ActuatorLayout:
+        """The actuator layout of controller ``i`` on this panel's elements."""
+        c = (self.control or [])[i]
+        return actuator_layout(c.layout, self.panel.elements, c.actuator_model)
 
     @property
     def analyses(self) -> tuple[str, ...]:
@@ -304,7 +361,8 @@ _EXPECTED = {
 
 def _describe(err: Mapping[str, Any]) -> str:
     loc = [p for p in err["loc"] if isinstance(p, str | int)]
-    path = ".".join(str(p) for p in loc) or "(top level)"
+    path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
+    path = path or "(top level)"
     kind = err["type"]
     value = err.get("input")
     ctx = err.get("ctx") or {}
@@ -352,7 +410,9 @@ def _field_at(loc: list[Any]) -> Any:
     model: Any = Case
     info = None
     for part in loc:
-        if model is None or not isinstance(part, str):
+        if isinstance(part, int):  # an item of an array of tables
+            continue
+        if model is None:
             return None
         fields = model.model_fields
         name = next((n for n, f in fields.items() if part in (n, f.alias)), None)
@@ -364,10 +424,23 @@ def _field_at(loc: list[Any]) -> Any:
 
 
 def _model_of(annotation: Any) -> Any:
-    for t in (annotation, *getattr(annotation, "__args__", ())):
-        if isinstance(t, type) and issubclass(t, BaseModel):
-            return t
+    """The section model inside an annotation (through Optional, Annotated and list)."""
+    import typing
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for t in typing.get_args(annotation):
+        found = _model_of(t)
+        if found is not None:
+            return found
     return None
+
+
+def _is_list(annotation: Any) -> bool:
+    import typing
+
+    return typing.get_origin(annotation) is list or any(
+        _is_list(t) for t in typing.get_args(annotation))
 
 
 def _allowed_keys(loc: list[Any]) -> list[str]:
@@ -434,6 +507,8 @@ def _reference(model: type[BaseModel], prefix: str, lines: list[str]) -> None:
             path = f"{prefix}.{key}" if prefix else key
             nested.append((sub, path))
             kind = f"table, see [`[{path}]`](#{path.replace('.', '')})"
+            if _is_list(info.annotation):
+                kind = f"table or array of tables, see [`[{path}]`](#{path.replace('.', '')})"
         else:
             kind = _type_text(info)
         default = "required" if info.is_required() else f"`{info.default!r}`"

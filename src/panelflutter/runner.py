@@ -15,9 +15,15 @@ import numpy as np
 
 from panelflutter.aero import dynamic_pressure
 from panelflutter.assembly import assemble
-from panelflutter.config import BoundarySpec, Case, SweepSpec
-from panelflutter.eigen import pencil, sweep
-from panelflutter.flutter import NoInstabilityError, damped_flutter_boundary, flutter_boundary
+from panelflutter.config import BoundarySpec, Case, ControlSpec, SweepSpec
+from panelflutter.control import closed_loop_boundary, design_lqr
+from panelflutter.eigen import Pencil, pencil, sweep
+from panelflutter.flutter import (
+    FlutterBoundary,
+    NoInstabilityError,
+    damped_flutter_boundary,
+    flutter_boundary,
+)
 
 
 def run_case(case: Case) -> dict[str, dict[str, Any]]:
@@ -46,6 +52,7 @@ def _boundary(case: Case, spec: BoundarySpec) -> dict[str, Any]:
         "lambda_orientation": b.lambda_orientation,
         **common,
         "solves": b.solves,
+        "method": b.method,
     }
     if spec.damping is not None:
         out |= {"damping": spec.damping,
@@ -89,7 +96,59 @@ def _sweep(case: Case, spec: SweepSpec) -> dict[str, Any]:
     }
 
 
+def _control(case: Case, specs: list[ControlSpec]) -> dict[str, Any]:
+    """Every controller of the case; the same numbers as :func:`panelflutter.paper.compute_row`."""
+    panel = case.panel
+    system = panel.system()
+    lam_max, step = specs[0].lambda_max, specs[0].step
+    unc = _boundary_or_none(pencil(system, inplane=panel.inplane), lam_max, step)
+    rows = []
+    for i, spec in enumerate(specs):
+        layout = case.layout(i)
+        try:
+            design = design_lqr(system, layout, spec.design_pressure, spec.q, spec.r,
+                                weight_units=spec.weight_units)
+        except ValueError as exc:
+            raise ValueError(f"control[{i}]: {exc}") from None
+        p = pencil(system, inplane=panel.inplane, stiffness_change=design.stiffness_change)
+        b = _boundary_or_none(p, spec.lambda_max, spec.step)
+        full = None
+        if spec.full:
+            full = closed_loop_boundary(system, design, lambda_max=spec.lambda_max,
+                                        step=2 * spec.step).lambda_cr
+        rows.append({
+            "layout": spec.layout,
+            "elements": list(layout.elements),
+            "actuator_model": spec.actuator_model,
+            "design_pressure": spec.design_pressure,
+            "q": spec.q,
+            "r": spec.r,
+            "weight_units": spec.weight_units,
+            "lambda_cr": None if b is None else b.lambda_cr,
+            "kind": "none" if b is None else b.kind,
+            "lambda_orientation": None if b is None else b.lambda_orientation,
+            "mode_pair": None if b is None else list(b.mode_pair),
+            "lambda_cr_full": full,
+            "excluded_modes": list(design.excluded_modes),
+            "riccati_residual": design.residual,
+        })
+    return {
+        "lambda_cr_uncontrolled": None if unc is None else unc.lambda_cr,
+        "controllers": rows,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
+def _boundary_or_none(p: Pencil, lambda_max: float, step: float) -> FlutterBoundary | None:
+    try:
+        return flutter_boundary(p, lambda_max=lambda_max, step=step, rtol=1e-10)
+    except NoInstabilityError:
+        return None
+
+
 _RUNNERS: dict[str, Callable[[Case, Any], dict[str, Any]]] = {
     "boundary": _boundary,
     "sweep": _sweep,
+    "control": _control,
 }

@@ -45,8 +45,8 @@ def to_si(value: Any, kind: str) -> float:
 
     Examples
     --------
-    >>> to_si("12 in", "length")
-    0.3048
+    >>> to_si("2 mm", "length")
+    0.002
     >>> to_si(2.5, "pressure")
     2.5
     >>> round(to_si("0.025 lbf*s**2/in**4", "density"), 3)
@@ -79,7 +79,7 @@ def _parse(text: str, kind: str, unit: str, example: str) -> float:
     if not isinstance(q, ureg.Quantity) or q.unitless:  # a bare number in a string: SI
         return float(q.magnitude if isinstance(q, ureg.Quantity) else q)
     try:
-        x = float(q.to(unit).magnitude)
+        return float(q.to(unit).magnitude)
     except Exception:
         hint = ""
         if kind == "density" and "[time]" in str(q.dimensionality):
@@ -88,5 +88,3 @@ def _parse(text: str, kind: str, unit: str, example: str) -> float:
             f"{text!r} has dimension {q.dimensionality}, expected a {what} in {unit} or "
             f"convertible to it (e.g. {example}){hint}"
         ) from None
-    # 12 in -> 0.30479999999999996 m: round away the last-bit noise of the conversion factors
-    return float(f"{x:.15g}")

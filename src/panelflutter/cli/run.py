@@ -58,6 +58,10 @@ def run(case_file: str, out_dir: str | None, as_json: bool) -> None:
         raise NoInstabilityError(results[missing[0]]["message"])
 
 
+def _g(x: float | None) -> str:
+    return "none found" if x is None else f"{x:.8g}"
+
+
 def _summary(name: str, res: dict[str, Any]) -> str:
     if "lambda_cr" in res:
         if res["lambda_cr"] is None:
@@ -68,6 +72,14 @@ def _summary(name: str, res: dict[str, Any]) -> str:
         if "margin" in res and res["margin"] is not None:
             text += f", operating lambda = {res['lambda']:.6g} (margin {res['margin']:.4g})"
         return text
+    if name == "control":
+        lines = [f"uncontrolled lambda_cr = {_g(res['lambda_cr_uncontrolled'])}"]
+        for c in res["controllers"]:
+            lines.append(
+                f"  layout {c['layout']} ({c['actuator_model']}), A_c = {c['design_pressure']:g}, "
+                f"q = {c['q']:g}, r = {c['r']:g}: lambda_cr = {_g(c['lambda_cr'])} "
+                f"(full closed loop: {_g(c['lambda_cr_full'])})")
+        return "\n".join(lines)
     if name == "sweep":
         return (f"{len(res['lambda'])} points up to lambda = {res['lambda'][-1]:g}, angle of "
                 f"modes 1-2 from {res['angle_deg'][0]:.4g} to {res['angle_deg'][-1]:.4g} deg")
