@@ -241,6 +241,77 @@ def test_bad_case_is_one_clear_line(old, new, needle):
     assert needle in _err(PHYSICAL.replace(old, new, 1))
 
 
+CONTROL = PHYSICAL + """
+[[control]]
+layout = "all"
+design_pressure = 300
+q = 1e-4
+r = 0.01
+"""
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "needle"),
+    [
+        # unknown layout; an actuator on an element that does not exist
+        ('layout = "all"', 'layout = "middle"', "control[0].layout = 'middle': expected one of"),
+        ('layout = "all"', "layout = [1, 5]", "control[0].layout = [1, 5]: elements [5] are "
+         "outside 1..4"),
+        ('layout = "all"', "layout = [0]", "control[0].layout = [0]: elements [0] are outside"),
+        ('layout = "all"', "layout = []", "control[0].layout = []: expected 'all', 'interior'"),
+        ('layout = "all"', "layout = 3", "control[0].layout = 3: expected 'all', 'interior'"),
+        ('layout = "all"', 'layout = "all"\nactuator_model = "glue"',
+         "control[0].actuator_model = 'glue': expected 'joint' or 'patch'"),
+        # q <= 0, r <= 0, A_c negative or non-finite
+        ("q = 1e-4", "q = 0", "control[0].q = 0: expected a number > 0"),
+        ("q = 1e-4", "q = -1", "control[0].q = -1: expected a number > 0"),
+        ("q = 1e-4", "q = nan", "control[0].q = nan: expected a finite number"),
+        ("r = 0.01", "r = 0", "control[0].r = 0: expected a number > 0"),
+        ("r = 0.01", "r = -inf", "control[0].r = -inf: expected a finite number"),
+        ("design_pressure = 300", "design_pressure = -300",
+         "control[0].design_pressure = -300: expected a number >= 0"),
+        ("design_pressure = 300", "design_pressure = inf",
+         "control[0].design_pressure = inf: expected a finite number"),
+        ("design_pressure = 300", "", "control[0].design_pressure: missing (required)"),
+        ("r = 0.01", "r = 0.01\nR = 3", "control[0].R: unknown key"),
+    ],
+)
+def test_bad_control_is_one_clear_line(old, new, needle):
+    assert old in CONTROL
+    assert needle in _err(CONTROL.replace(old, new, 1))
+
+
+def test_control_weights_need_units():
+    msg = _err("[panel]\nelements = 4\n[control]\ndesign_pressure = 0\nq = 1\nr = 1\n")
+    assert "control[0]: the weights are in the paper's inch-lbf units" in msg
+
+
+@pytest.mark.parametrize(
+    ("section", "needle"),
+    [
+        ("[predict]\nupto = 1.0", "predict.upto = 1.0: expected a number in (0, 1)"),
+        ("[predict]\nupto = 0", "predict.upto = 0: expected a number in (0, 1)"),
+        ("[predict]\nupto = 0.5\npoints = 3", "predict.points = 3: expected an integer >= 5"),
+        ("[predict]\nupto = 0.5\nnoise = -0.1", "predict.noise = -0.1: expected a number >= 0"),
+        ("[predict]\nupto = 0.5\nsensors = 1", "predict.sensors = 1: expected 'joints' or"),
+        ("[predict]\nupto = 0.5\nsensors = 'all'", "predict.sensors = 'all'"),
+        ("[predict]\nupto = 0.5\nmethod = 'x'", "predict.method = 'x': expected 'angle' or"),
+        ("[predict]\nupto = nan", "predict.upto = nan: expected a finite number"),
+        ("[simulate]\nduration = 1", "simulate: give exactly one of lambda and ramp"),
+        ("[simulate]\nlambda = 1\nramp = [0, 2]", "simulate: give exactly one of lambda"),
+        ("[simulate]\nlambda = -1", "simulate.lambda = -1: expected a number >= 0"),
+        ("[simulate]\nlambda = inf", "simulate.lambda = inf: expected a finite number"),
+        ("[simulate]\nramp = [0, nan]", "simulate.ramp = [0, nan]: expected [start, end]"),
+        ("[simulate]\nramp = [1]", "simulate.ramp = [1]: expected [start, end]"),
+        ("[simulate]\nlambda = 1\nduration = 0", "simulate.duration = 0: expected a number > 0"),
+        ("[simulate]\nlambda = 1\nsteps = 0", "simulate.steps = 0: expected an integer >= 1"),
+        ("[simulate]\nlambda = 1\nx = 1.5", "simulate.x = 1.5: expected a number <= 1"),
+    ],
+)
+def test_bad_predict_and_simulate(section, needle):
+    assert needle in _err("[panel]\nelements = 4\n" + section + "\n")
+
+
 def test_dynamic_pressure_needs_a_physical_panel():
     msg = _err("[panel]\nelements = 4\n[flow]\nmach = 2\ndynamic_pressure = 5\n[boundary]\n")
     assert "flow.dynamic_pressure needs a physical panel" in msg

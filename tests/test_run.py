@@ -170,3 +170,35 @@ def test_output_folder_that_cannot_be_written(capsys, tmp_path):
     code, out, err = run(capsys, "run", paper, "--out", blocker / "sub")
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "--out" in err and "cannot create the folder" in err
+
+
+def test_lead_time_example_matches_predict_and_simulate(capsys):
+    path = Path(__file__).parent.parent / "examples" / "lead-time.toml"
+    code, out, err = run(capsys, "run", path, "--json")
+    assert code == 0, err
+    res = json.loads(out)["results"]
+    args = ["-n", "8", "--upto", "0.8", "--noise", "0.01", "--sensors", "5", "--seed", "3"]
+    code, out, _ = run(capsys, "predict", *args, "--json")
+    assert code == 0 and json.loads(out) == res["predict"]
+    args = ["-n", "8", "--lambda", "360", "--duration", "5", "--steps", "500"]
+    code, out, _ = run(capsys, "simulate", *args, "--json")
+    assert code == 0 and json.loads(out) == res["simulate"]
+
+
+def test_uncontrollable_design_names_the_modes(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("""
+[panel]
+elements = 4
+[[control]]
+layout = "all"
+actuator_model = "patch"
+design_pressure = 0
+q = 1
+r = 1
+weight_units = "system"
+""")
+    code, out, err = run(capsys, "run", case, "--json")
+    assert code == 0, err  # the unreachable patch mode is excluded from the design, and listed
+    c = json.loads(out)["results"]["control"]["controllers"][0]
+    assert c["excluded_modes"] == [8] and c["lambda_cr"] > 0

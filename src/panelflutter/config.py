@@ -51,7 +51,7 @@ from panelflutter.model import BoundaryConditions, Flow, Material, Panel
 from panelflutter.units import SI_UNITS, to_si
 
 #: The analyses a case can hold, in the order ``panelflutter run`` performs them.
-ANALYSES = ("boundary", "sweep", "control")
+ANALYSES = ("boundary", "sweep", "control", "predict", "simulate")
 
 
 class ConfigError(ValueError):
@@ -221,6 +221,65 @@ class ControlSpec(_Section):
         return v
 
 
+class PredictSpec(_Section):
+    """``[predict]``: lambda_cr predicted from sub-critical modal data, as ``panelflutter predict``.
+    """
+
+    upto: float = Field(gt=0, lt=1, description="Largest lambda of the data, as a fraction of "
+                        "the true boundary.")
+    points: int = Field(12, ge=5, description="Number of sub-critical lambda values.")
+    start: float = Field(0.0, ge=0, description="First lambda as a fraction of the largest "
+                         "(0: top / points).")
+    noise: float = Field(0.0, ge=0, description="Relative mode-shape noise (0.01 = 1 %).")
+    frequency_noise: float | None = Field(None, ge=0, description="Relative noise on the "
+                                          "frequencies (default: noise / 10).")
+    sensors: str | int | None = Field(None, description="A number K of equally spaced sensors "
+                                      "or 'joints' (default: exact vectors, or 5 with noise).")
+    seed: int = Field(0, description="Seed of the noise.")
+    method: Literal["angle", "discriminant"] = Field("angle", description="Predictor.")
+    law: Literal["even", "odd", "general"] = Field("even", description="Angle law.")
+    level: float = Field(0.9, gt=0, lt=1, description="Confidence level of the interval.")
+
+    @field_validator("sensors", mode="before")
+    @classmethod
+    def _sensors(cls, v: Any) -> Any:
+        if v is None or v == "joints" or (isinstance(v, int) and not isinstance(v, bool)
+                                          and v >= 2):
+            return v
+        raise ValueError("expected 'joints' or a number of sensors >= 2")
+
+
+class SimulateSpec(_Section):
+    """``[simulate]``: time response with damping, as ``panelflutter simulate``."""
+
+    lambda_: float | None = Field(None, alias="lambda", ge=0, description="Fixed lambda.")
+    ramp: tuple[float, float] | None = Field(
+        None, description="[start, end]: lambda ramped linearly over the duration.")
+    duration: float = Field(10.0, gt=0, description="Nondimensional time tau = t sqrt(D / "
+                            "(rho h a^4)).")
+    steps: int = Field(4000, ge=1, description="Number of time steps.")
+    damping: float = Field(0.5, ge=0, description="Aerodynamic damping g_a of Eq. (5).")
+    x: float = Field(0.75, ge=0, le=1, description="Position x / a of the reported deflection.")
+
+    @field_validator("ramp", mode="before")
+    @classmethod
+    def _ramp(cls, v: Any) -> Any:
+        if isinstance(v, list):  # TOML arrays are lists
+            v = tuple(v)
+        if v is not None and not (
+                isinstance(v, tuple) and len(v) == 2
+                and all(isinstance(x, int | float) and not isinstance(x, bool)
+                        and math.isfinite(x) and x >= 0 for x in v)):
+            raise ValueError("expected [start, end]: two finite numbers >= 0")
+        return v
+
+    @model_validator(mode="after")
+    def _one_load(self) -> SimulateSpec:
+        if (self.lambda_ is None) == (self.ramp is None):
+            raise ValueError("give exactly one of lambda and ramp")
+        return self
+
+
 def _listify(v: Any) -> Any:
     return [v] if isinstance(v, Mapping) else v
 
@@ -235,6 +294,8 @@ class Case(_Section):
     sweep: SweepSpec | None = None
     control: Annotated[list[ControlSpec], BeforeValidator(_listify)] | None = Field(
         None, description="One table, or an array of tables, of controllers.")
+    predict: PredictSpec | None = None
+    simulate: SimulateSpec | None = None
 
     @model_validator(mode="after")
     def _consistent(self) -> Case:

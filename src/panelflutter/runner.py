@@ -15,7 +15,14 @@ import numpy as np
 
 from panelflutter.aero import dynamic_pressure
 from panelflutter.assembly import assemble
-from panelflutter.config import BoundarySpec, Case, ControlSpec, SweepSpec
+from panelflutter.config import (
+    BoundarySpec,
+    Case,
+    ControlSpec,
+    PredictSpec,
+    SimulateSpec,
+    SweepSpec,
+)
 from panelflutter.control import closed_loop_boundary, design_lqr
 from panelflutter.eigen import Pencil, pencil, sweep
 from panelflutter.flutter import (
@@ -147,8 +154,69 @@ def _boundary_or_none(p: Pencil, lambda_max: float, step: float) -> FlutterBound
         return None
 
 
+def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
+    """As ``panelflutter predict --json``."""
+    from panelflutter.predict import data_lambdas, measure, predict, sample
+
+    panel = case.panel
+    system = assemble(panel.elements, panel.bc)
+    p = pencil(system, inplane=panel.inplane)
+    true = flutter_boundary(p, orientation=False)
+    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, spec.start)
+    if spec.sensors is None and spec.noise == 0 and spec.frequency_noise is None:
+        data = sample(p, lam)
+        where: str = "model"
+    else:
+        where = str(spec.sensors or "5")
+        data = measure(p, system, lam, sensors=where, noise=spec.noise,
+                       frequency_noise=spec.frequency_noise,
+                       rng=np.random.default_rng(spec.seed))
+    pred = predict(data, spec.method, law=spec.law, level=spec.level)
+    return {
+        "lambda_cr_predicted": pred.lambda_cr,
+        "interval": list(pred.interval),
+        "lambda_cr_true": true.lambda_cr,
+        "relative_error": pred.lambda_cr / true.lambda_cr - 1,
+        "lead_time": pred.lead_time,
+        "method": spec.method,
+        "law": pred.law,
+        "level": spec.level,
+        "standard_error": pred.standard_error,
+        "lambda_top": pred.lambda_top,
+        "points": spec.points,
+        "sensors": where,
+        "noise": spec.noise,
+        "seed": spec.seed,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
+def _simulate(case: Case, spec: SimulateSpec) -> dict[str, Any]:
+    """As ``panelflutter simulate --json``."""
+    from panelflutter.simulate import eigen_growth_rate, simulate
+
+    panel = case.panel
+    system = assemble(panel.elements, panel.bc)
+    resp = simulate(system, lam=spec.lambda_, ramp=spec.ramp, duration=spec.duration,
+                    steps=spec.steps, damping=spec.damping)
+    lam_end = float(resp.lambdas[-1])
+    return {
+        "growth_rate_measured": resp.growth_rate() if spec.lambda_ is not None else None,
+        "growth_rate_eigenvalues": eigen_growth_rate(system, lam_end, damping=spec.damping),
+        "lambda_end": lam_end,
+        "peak_deflection": float(np.max(np.abs(resp.deflection(spec.x)))),
+        "time_unit": "tau",
+        "damping": spec.damping,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
 _RUNNERS: dict[str, Callable[[Case, Any], dict[str, Any]]] = {
     "boundary": _boundary,
     "sweep": _sweep,
     "control": _control,
+    "predict": _predict,
+    "simulate": _simulate,
 }
