@@ -135,3 +135,45 @@ def test_inputs_never_mutated(panel, n):
         assert np.array_equal(getattr(s, k), a), k
     for k, a in pens.items():
         assert np.array_equal(getattr(p, k), a), k
+
+
+@st.composite
+def layouts(draw):
+    n = draw(st.integers(2, 6))
+    bc = draw(st.sampled_from(("ss", "cc", "cs", "cf")))
+    elements = draw(st.lists(st.integers(1, n), min_size=1, max_size=n, unique=True))
+    model = draw(st.sampled_from(("joint", "patch")))
+    return n, bc, tuple(sorted(elements)), model
+
+
+@given(layouts(), st.floats(0.0, 300.0), st.floats(1e-3, 1.0), st.floats(1e-2, 1.0))
+def test_lqr_over_random_layouts(spec, a_c, q, r):
+    from panelflutter.control import ActuatorLayout, design_lqr, input_matrix
+
+    n, bc, elements, model = spec
+    system = assemble(n, bc)
+    layout = ActuatorLayout(elements, model)
+    try:
+        bu = input_matrix(system, layout)
+    except ValueError as exc:  # every actuated rotation constrained (e.g. a clamped end element)
+        assert "no input remains" in str(exc)
+        return
+    # moments act on rotation rows only
+    assert not np.any(bu[np.setdiff1d(np.arange(system.n_dofs), system.rotation_dofs)])
+    k0 = system.stiffness.copy()
+    try:
+        d = design_lqr(system, layout, a_c, q, r, weight_units="system")
+    except ValueError as exc:  # must say which modes and what to do
+        assert "mode" in str(exc)
+        return
+    assert np.array_equal(system.stiffness, k0)  # input not mutated
+    assert d.residual < 1e-6
+    dk = d.stiffness_change
+    if model == "joint":  # the paper's remark after Eq. (15): Delta K only in the rotation rows
+        rows = np.setdiff1d(np.arange(system.n_dofs), system.rotation_dofs)
+        assert not np.any(dk[rows])
+    # the closed loop of the design model is stable, except excluded (unreachable) modes
+    if not d.excluded_modes:
+        assert np.max(d.closed_loop_eigenvalues.real) < 0
+    # and the controlled pencil is a valid pencil: finite spectrum at A_c
+    assert np.all(np.isfinite(solve(pencil(system, stiffness_change=dk), a_c).omega2))
