@@ -62,7 +62,8 @@ def test_simulate_json_png_frames(capsys, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with np.load(frames) as f:
         assert f["shapes"].shape == (801, 41)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.npz", "r.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.npz", "f.npz.provenance.json",
+                                                          "r.png"]
 
 
 def test_simulate_ramp_text(capsys):

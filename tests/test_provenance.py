@@ -37,3 +37,14 @@ def test_sidecar_for_any_file(tmp_path):
     side = write_sidecar(f, "sweep", {"points": 3})
     assert side.name == "fig.png.provenance.json"
     assert json.loads(side.read_text())["sha256"] == hashlib.sha256(b"\x89PNG").hexdigest()
+
+
+def test_npz_is_reproducible(tmp_path):
+    from panelflutter.io import write_npz
+
+    a = {"t": np.linspace(0, 1, 5), "shapes": np.eye(3)}
+    write_npz(tmp_path / "a.npz", **a)
+    write_npz(tmp_path / "b.npz", **a)
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    with np.load(tmp_path / "a.npz") as f:
+        assert np.array_equal(f["shapes"], np.eye(3)) and np.array_equal(f["t"], a["t"])

@@ -40,3 +40,20 @@ def write_atomic(path: str | os.PathLike[str], writer: Callable[[IO[str]], objec
 def write_json(path: str | os.PathLike[str], data: Any) -> None:
     """Write ``data`` as indented JSON, atomically and reproducibly (sorted keys)."""
     write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2, sort_keys=True) + "\n"))
+
+
+def write_npz(path: str | os.PathLike[str], **arrays: Any) -> None:
+    """Write arrays as an ``.npz`` file (``numpy.load`` reads it) atomically and reproducibly.
+
+    ``numpy.savez`` stamps each member with the current time; here every member has the fixed
+    ZIP date 1980-01-01, so the same arrays give the same bytes.
+    """
+    import zipfile
+
+    import numpy as np
+
+    with atomic_path(path) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_STORED) as zf:
+        for name, value in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            with zf.open(info, "w", force_zip64=True) as fh:
+                np.lib.format.write_array(fh, np.asanyarray(value), allow_pickle=False)

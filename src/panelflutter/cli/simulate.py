@@ -12,7 +12,8 @@ import numpy as np
 
 from panelflutter.assembly import assemble
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
-from panelflutter.io import atomic_path
+from panelflutter.io import write_npz
+from panelflutter.provenance import write_sidecar
 from panelflutter.simulate import eigen_growth_rate, simulate
 
 
@@ -55,8 +56,10 @@ def simulate_command(
 
         save(response_figure(resp, x_pos, "tau"), png)
     if frames:
-        with atomic_path(frames) as tmp, open(tmp, "wb") as fh:
-            np.savez(fh, t=resp.t, x=resp.x, shapes=resp.shapes, lambdas=resp.lambdas)
+        write_npz(frames, t=resp.t, x=resp.x, shapes=resp.shapes, lambdas=resp.lambdas)
+        write_sidecar(frames, "simulate", {
+            "elements": elements, "bc": bc, "lambda": lam, "ramp": ramp, "duration": duration,
+            "steps": steps, "damping": damping, "x": x_pos})
     if as_json:
         echo_json({
             "growth_rate_measured": measured,
