@@ -95,6 +95,7 @@ lambda = 100
         b["omega_cr"] * (d / (2700 * 0.002 * 0.5**4)) ** 0.5 / (2 * 3.141592653589793), rel=1e-12
     )
     assert b["lambda"] == 100 and b["stable"] is True
+    assert "damping_parameter" not in b  # needs the flow speed
     assert b["margin"] == pytest.approx(b["lambda_cr"] / 100)
 
 
@@ -202,3 +203,20 @@ weight_units = "system"
     assert code == 0, err  # the unreachable patch mode is excluded from the design, and listed
     c = json.loads(out)["results"]["control"]["controllers"][0]
     assert c["excluded_modes"] == [8] and c["lambda_cr"] > 0
+
+
+def test_operating_point_example_reports_the_damping_of_eq5(capsys):
+    from panelflutter.aero import damping_parameter
+    from panelflutter.config import load_case
+
+    path = Path(__file__).parent.parent / "examples" / "operating-point.toml"
+    code, out, _ = run(capsys, "run", path, "--json")
+    b = json.loads(out)["results"]["boundary"]
+    case = load_case(path)
+    panel = case.panel.to_panel()
+    assert b["damping_parameter"] == pytest.approx(damping_parameter(case.to_flow(), panel))
+    # g_a = 2 q (M^2 - 2) a^2 / (beta (M^2 - 1) U sqrt(D rho h)), Eq. (5), by hand
+    d = 70e9 * 0.002**3 / (12 * (1 - 0.33**2))
+    by_hand = 2 * 20e3 * 2 * 0.25 / (3**0.5 * 3 * 600 * (d * 2700 * 0.002) ** 0.5)
+    assert b["damping_parameter"] == pytest.approx(by_hand, rel=1e-12)
+    assert b["stable"] is True and b["margin"] > 1

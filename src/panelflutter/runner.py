@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from panelflutter.aero import dynamic_pressure
+from panelflutter.aero import damping_parameter, dynamic_pressure
 from panelflutter.assembly import assemble
 from panelflutter.config import (
     BoundarySpec,
@@ -78,6 +78,9 @@ def _physical(case: Case, lambda_cr: float, omega_cr: float) -> dict[str, Any]:
         out["frequency_cr_hz"] = omega_cr * math.sqrt(scale) / (2 * math.pi)
         if case.flow is not None:
             out["dynamic_pressure_cr_pa"] = dynamic_pressure(lambda_cr, case.flow.mach, panel)
+    flow = case.to_flow()
+    if flow is not None:  # g_a of Eq. (5) at the operating point, for boundary.damping
+        out["damping_parameter"] = damping_parameter(flow, case.panel.to_panel())
     lam = case.operating_lambda()
     if lam is not None:
         out["lambda"] = lam
