@@ -59,7 +59,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -71,6 +71,10 @@ from panelflutter.elements import hermite_shape_functions
 
 LAWS = ("even", "odd", "general")
 METHODS = ("angle", "discriminant")
+#: Bound on b1, the slope of the log of the law's slowly varying factor.
+MAX_SLOPE = 1.0
+#: Largest lambda_cr / lambda_top a fit may return (beyond it the data do not constrain it).
+R_MAX = 5.0
 #: Factor applied to the delta-method half-width (calibrated for coverage, see module docstring).
 INTERVAL_INFLATION = 1.0
 
@@ -264,50 +268,82 @@ def _interval(
     return value - half, value + half
 
 
-def predict_angle(
-    data: ModalData, *, law: Literal["even", "odd", "general"] = "even", level: float = 0.9
-) -> Prediction:
-    """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
-
-    Raises
-    ------
-    ValueError
-        On bad data, or when no law with a root above the data fits (angles not decreasing).
-    """
-    if law not in LAWS:
-        raise ValueError(f"law = {law!r}: expected one of {LAWS}")
-    _check_level(level)
-    n_par = 4 if law == "general" else 3
-    _check_data(data, n_par + 1)
-    top = float(data.lambdas[-1])
-    if top <= 0:
-        raise ValueError("lambdas: expected a largest value > 0")
-    x = data.lambdas / top
-    theta = data.angles()
+def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
+    """Least-squares fit of ``law`` (residuals in theta); the best of a few starts, or None."""
     if law != "general" and x[0] == 0:
         x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
 
     def residual(q: np.ndarray) -> np.ndarray:
         return _law_model(law, x, q) - theta
 
+    # the factor exp(b0 + b1 x) must stay slowly varying (|b1| <= MAX_SLOPE), else it can mimic
+    # the root and r runs away; the pole stays below the data
+    lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if law == "general" else [])
+    hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if law == "general" else [])
     best = None
     for r0 in (1.1, 1.3, 1.6, 2.2):
         starts = [[r0, 0.0, 0.0]] if law != "general" else [
-            [r0, 0.0, 0.0, x0] for x0 in (0.0, 0.5 * x[0] if x[0] > 0 else -0.1)]
+            [r0, 0.0, 0.0, x0] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
         for q0 in starts:
             try:
-                res = least_squares(residual, np.array(q0, dtype=float), method="lm")
+                res = least_squares(residual, np.array(q0, dtype=float), bounds=(lo, hi))
             except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - defensive
                 continue
-            if res.x[0] > 1.0 and (best is None or res.cost < best.cost):
+            if res.x[0] < R_MAX * (1 - 1e-6) and (best is None or res.cost < best.cost):
                 best = res
-    if best is None:
+    return best
+
+
+def _aicc(res: Any) -> float:
+    n, k = res.fun.size, res.x.size
+    rss = max(float(res.fun @ res.fun), 1e-300)
+    return n * np.log(rss / n) + 2 * k + 2 * k * (k + 1) / max(n - k - 1, 1)
+
+
+#: A rise of the angle by more than this (radians) before its maximum marks a fold at 90 deg.
+_FOLD_RISE = np.radians(5.0)
+
+
+def predict_angle(
+    data: ModalData,
+    *,
+    law: Literal["even", "odd", "general", "auto"] = "even",
+    level: float = 0.9,
+) -> Prediction:
+    """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
+
+    If the angle first rises (a controlled panel whose modes become orthogonal, theta = 90 deg,
+    at some lambda_0 > 0; the folded angle then falls), only the data from its maximum on are
+    used.  ``law="auto"`` fits ``"even"`` and ``"general"`` and keeps the one with the smaller
+    corrected Akaike information criterion.
+
+    Raises
+    ------
+    ValueError
+        On bad data, or when no law with a root above the data fits (angles not decreasing).
+    """
+    if law not in (*LAWS, "auto"):
+        raise ValueError(f"law = {law!r}: expected one of {(*LAWS, 'auto')}")
+    _check_level(level)
+    n_par = 3 if law in ("even", "odd") else 4
+    _check_data(data, n_par + 1)
+    top = float(data.lambdas[-1])
+    x = data.lambdas / top
+    theta = data.angles()
+    k = int(np.argmax(theta))
+    if theta[k] - theta[0] > _FOLD_RISE and x.size - k >= n_par + 1:
+        x, theta = x[k:], theta[k:]
+    fits = [(name, _fit_law(name, x, theta))
+            for name in (("even", "general") if law == "auto" else (law,))]
+    fits = [(name, res) for name, res in fits if res is not None]
+    if not fits:
         raise ValueError("angle data: no law with a boundary above the data fits; "
                          "is the angle decreasing?")
-    dof = x.size - n_par
+    name, best = min(fits, key=lambda f: _aicc(f[1]))
+    dof = best.fun.size - best.x.size
     se = _standard_error(best.jac, best.fun, dof)[0] * top
     lam_cr = float(best.x[0] * top)
-    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "angle", law, top, se)
+    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "angle", name, top, se)
 
 
 def _standard_error(jac: np.ndarray, resid: np.ndarray, dof: int) -> np.ndarray:
@@ -360,7 +396,7 @@ def predict(
     data: ModalData,
     method: Literal["angle", "discriminant"] = "angle",
     *,
-    law: Literal["even", "odd", "general"] = "even",
+    law: Literal["even", "odd", "general", "auto"] = "even",
     level: float = 0.9,
 ) -> Prediction:
     """Predict lambda_cr with ``method`` (``"angle"`` or ``"discriminant"``)."""
