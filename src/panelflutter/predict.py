@@ -29,9 +29,15 @@ lambda_cr / lambda_top, are
 * ``"even"`` (default):  tan^2 theta = (r^2 - x^2) (b0 + b1 x^2) / x^2, i.e. (*) with L ~ x,
   Delta even and a slowly varying factor b0 + b1 x^2 that absorbs the higher modes;
 * ``"odd"``:  tan^2 theta = (r - x) (b0 + b1 x) / x^2 (Delta a general quadratic);
-* ``"general"``:  tan^2 theta = (r - x) (b0 + b1 x) / (x - x0)^2, the pole x0 (where the two
-  modes are orthogonal, theta = 90 deg) free, for controlled panels whose modes are not
-  orthogonal at lambda = 0.
+* ``"general"``:  tan^2 theta = (r - x) exp(b0 + b1 x) / (x - x0)^2, the pole x0 (where the
+  two modes are orthogonal, theta = 90 deg) free, for controlled panels whose modes are not
+  orthogonal at lambda = 0;
+* ``"two-mode"``:  tan^2 theta = e^b0 (r - x) (x - x2) / (x - x0)^2, which is (*) itself with
+  both roots of Delta (r and x2 < data) and the pole x0 free (4 parameters);
+* ``"auto"``: ``"even"`` or ``"two-mode"``, whichever has the smaller corrected AIC.
+
+The slowly varying factors are written exp(b0 + b1 x) (b1 bounded): a polynomial factor could
+vanish and plant a spurious boundary, an unbounded exponential could mimic the root.
 
 The law is fitted to the measured angles (residuals in theta, by ``scipy.optimize.least_squares``)
 and its root r is the prediction.  Fitting theta itself with a straight line, or theta^2 or
@@ -69,7 +75,7 @@ from panelflutter.assembly import PanelSystem
 from panelflutter.eigen import Pencil, angle_between, sweep
 from panelflutter.elements import hermite_shape_functions
 
-LAWS = ("even", "odd", "general")
+LAWS = ("even", "odd", "general", "two-mode")
 METHODS = ("angle", "discriminant")
 #: Bound on b1, the slope of the log of the law's slowly varying factor.
 MAX_SLOPE = 1.0
@@ -255,8 +261,11 @@ def _law_model(law: str, x: np.ndarray, params: np.ndarray) -> np.ndarray:
     elif law == "odd":
         disc = (r - x) * np.exp(b0 + b1 * x)
         pole = x
-    else:
+    elif law == "general":
         disc = (r - x) * np.exp(b0 + b1 * x)
+        pole = x - params[3]
+    else:  # "two-mode": (*) exactly, Delta = c (r - x) (x - x2), L = x - x0
+        disc = (r - x) * (x - b1) * np.exp(b0)
         pole = x - params[3]
     return np.arctan2(np.sqrt(np.maximum(disc, 0.0)), np.abs(pole))
 
@@ -270,7 +279,7 @@ def _interval(
 
 def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
     """Least-squares fit of ``law`` (residuals in theta); the best of a few starts, or None."""
-    if law != "general" and x[0] == 0:
+    if law in ("even", "odd") and x[0] == 0:
         x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
 
     def residual(q: np.ndarray) -> np.ndarray:
@@ -278,12 +287,17 @@ def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
 
     # the factor exp(b0 + b1 x) must stay slowly varying (|b1| <= MAX_SLOPE), else it can mimic
     # the root and r runs away; the pole stays below the data
-    lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if law == "general" else [])
-    hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if law == "general" else [])
+    four = law in ("general", "two-mode")
+    if law == "two-mode":
+        lo, hi = [1.0, -np.inf, -50.0, -1.0], [R_MAX, np.inf, x[0] * (1 - 1e-9), x[0] * (1 - 1e-9)]
+    else:
+        lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if four else [])
+        hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if four else [])
     best = None
     for r0 in (1.1, 1.3, 1.6, 2.2):
-        starts = [[r0, 0.0, 0.0]] if law != "general" else [
-            [r0, 0.0, 0.0, x0] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
+        b1 = -r0 if law == "two-mode" else 0.0
+        starts = [[r0, 0.0, b1]] if not four else [
+            [r0, 0.0, b1, x0] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
         for q0 in starts:
             try:
                 res = least_squares(residual, np.array(q0, dtype=float), bounds=(lo, hi))
@@ -307,14 +321,14 @@ _FOLD_RISE = np.radians(5.0)
 def predict_angle(
     data: ModalData,
     *,
-    law: Literal["even", "odd", "general", "auto"] = "even",
+    law: Literal["even", "odd", "general", "two-mode", "auto"] = "even",
     level: float = 0.9,
 ) -> Prediction:
     """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
 
     If the angle first rises (a controlled panel whose modes become orthogonal, theta = 90 deg,
     at some lambda_0 > 0; the folded angle then falls), only the data from its maximum on are
-    used.  ``law="auto"`` fits ``"even"`` and ``"general"`` and keeps the one with the smaller
+    used.  ``law="auto"`` fits ``"even"`` and ``"two-mode"`` and keeps the one with the smaller
     corrected Akaike information criterion.
 
     Raises
@@ -334,7 +348,7 @@ def predict_angle(
     if theta[k] - theta[0] > _FOLD_RISE and x.size - k >= n_par + 1:
         x, theta = x[k:], theta[k:]
     fits = [(name, _fit_law(name, x, theta))
-            for name in (("even", "general") if law == "auto" else (law,))]
+            for name in (("even", "two-mode") if law == "auto" else (law,))]
     fits = [(name, res) for name, res in fits if res is not None]
     if not fits:
         raise ValueError("angle data: no law with a boundary above the data fits; "
@@ -396,7 +410,7 @@ def predict(
     data: ModalData,
     method: Literal["angle", "discriminant"] = "angle",
     *,
-    law: Literal["even", "odd", "general", "auto"] = "even",
+    law: Literal["even", "odd", "general", "two-mode", "auto"] = "even",
     level: float = 0.9,
 ) -> Prediction:
     """Predict lambda_cr with ``method`` (``"angle"`` or ``"discriminant"``)."""
