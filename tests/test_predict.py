@@ -86,6 +86,17 @@ def _lqr_stiffness_change(system, lam_design, q, r):
     return -bu @ g[:, :n]
 
 
+def test_auto_law_on_a_strongly_controlled_pencil():
+    # a stand-in LQR designed at lambda_c = 300 moves the boundary to ~535 and makes the modes
+    # orthogonal at lambda_0 ~ 0.1 lambda_cr: the even law is wrong, auto picks a two-mode law
+    s = assemble(4, "ss")
+    p = pencil(s, stiffness_change=_lqr_stiffness_change(s, 300.0, 0.01, 1.0))
+    lam_cr = _boundary(p)
+    pred = predict_angle(sample(p, data_lambdas(0.8 * lam_cr, 12)), law="auto")
+    assert pred.law.startswith("two-mode")
+    assert abs(pred.lambda_cr / lam_cr - 1) < 0.05
+
+
 def test_controlled_pencil_general_law():
     # a weak controller designed at lambda = 0: both predictors work on the controlled pencil
     s = assemble(4, "ss")
@@ -114,10 +125,10 @@ def test_sensor_matrix_interpolates_hermite():
 def test_noisy_sensors_median_error_and_coverage():
     # done-when target: 1 % noise at 5 sensors, data up to 80 %, 100 seeds:
     # median error <= 3 % and the 90 % interval covers the truth in >= 85 % of the seeds
-    s = assemble(4, "ss")
+    s = assemble(8, "ss")
     p = pencil(s)
     lam_cr = _boundary(p)
-    lam = data_lambdas(0.8 * lam_cr, 12, start=0.0)
+    lam = data_lambdas(0.8 * lam_cr, 20, start=0.0)
     errors, covered = [], []
     for seed in range(100):
         data = measure(p, s, lam, sensors=5, noise=0.01, rng=np.random.default_rng(seed))

@@ -34,7 +34,10 @@ lambda_cr / lambda_top, are
   orthogonal at lambda = 0;
 * ``"two-mode"``:  tan^2 theta = e^b0 (r - x) (x - x2) / (x - x0)^2, which is (*) itself with
   both roots of Delta (r and x2 < data) and the pole x0 free (4 parameters);
-* ``"auto"``: ``"even"`` or ``"two-mode"``, whichever has the smaller corrected AIC.
+* ``"two-mode+"``: the same times exp(b3 x) (b3 bounded), a slowly varying factor for the
+  higher modes (5 parameters);
+* ``"auto"``: ``"even"``, ``"two-mode"`` or ``"two-mode+"``, whichever has the smallest
+  corrected AIC.
 
 The slowly varying factors are written exp(b0 + b1 x) (b1 bounded): a polynomial factor could
 vanish and plant a spurious boundary, an unbounded exponential could mimic the root.
@@ -75,7 +78,9 @@ from panelflutter.assembly import PanelSystem
 from panelflutter.eigen import Pencil, angle_between, sweep
 from panelflutter.elements import hermite_shape_functions
 
-LAWS = ("even", "odd", "general", "two-mode")
+LAWS = ("even", "odd", "general", "two-mode", "two-mode+")
+#: The candidates of ``law="auto"``.
+AUTO_LAWS = ("even", "two-mode", "two-mode+")
 METHODS = ("angle", "discriminant")
 #: Bound on b1, the slope of the log of the law's slowly varying factor.
 MAX_SLOPE = 1.0
@@ -264,8 +269,9 @@ def _law_model(law: str, x: np.ndarray, params: np.ndarray) -> np.ndarray:
     elif law == "general":
         disc = (r - x) * np.exp(b0 + b1 * x)
         pole = x - params[3]
-    else:  # "two-mode": (*) exactly, Delta = c (r - x) (x - x2), L = x - x0
-        disc = (r - x) * (x - b1) * np.exp(b0)
+    else:  # "two-mode": (*) exactly, Delta = c (r - x) (x - x2), L = x - x0 (+ a slow factor)
+        slow = params[4] * x if params.size > 4 else 0.0
+        disc = (r - x) * (x - b1) * np.exp(b0 + slow)
         pole = x - params[3]
     return np.arctan2(np.sqrt(np.maximum(disc, 0.0)), np.abs(pole))
 
@@ -287,17 +293,21 @@ def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
 
     # the factor exp(b0 + b1 x) must stay slowly varying (|b1| <= MAX_SLOPE), else it can mimic
     # the root and r runs away; the pole stays below the data
-    four = law in ("general", "two-mode")
+    four = law in ("general", "two-mode", "two-mode+")
+    below = x[0] * (1 - 1e-9)
     if law == "two-mode":
-        lo, hi = [1.0, -np.inf, -50.0, -1.0], [R_MAX, np.inf, x[0] * (1 - 1e-9), x[0] * (1 - 1e-9)]
+        lo, hi = [1.0, -np.inf, -50.0, -1.0], [R_MAX, np.inf, below, below]
+    elif law == "two-mode+":
+        lo, hi = [1.0, -np.inf, -50.0, -1.0, -MAX_SLOPE], [R_MAX, np.inf, below, below, MAX_SLOPE]
     else:
         lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if four else [])
         hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if four else [])
     best = None
     for r0 in (1.1, 1.3, 1.6, 2.2):
-        b1 = -r0 if law == "two-mode" else 0.0
+        b1 = -r0 if law.startswith("two-mode") else 0.0
+        extra = [0.0] if law == "two-mode+" else []
         starts = [[r0, 0.0, b1]] if not four else [
-            [r0, 0.0, b1, x0] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
+            [r0, 0.0, b1, x0, *extra] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
         for q0 in starts:
             try:
                 res = least_squares(residual, np.array(q0, dtype=float), bounds=(lo, hi))
@@ -328,8 +338,8 @@ def predict_angle(
 
     If the angle first rises (a controlled panel whose modes become orthogonal, theta = 90 deg,
     at some lambda_0 > 0; the folded angle then falls), only the data from its maximum on are
-    used.  ``law="auto"`` fits ``"even"`` and ``"two-mode"`` and keeps the one with the smaller
-    corrected Akaike information criterion.
+    used.  ``law="auto"`` fits the :data:`AUTO_LAWS` and keeps the one with the smallest corrected
+    Akaike information criterion.
 
     Raises
     ------
@@ -339,7 +349,7 @@ def predict_angle(
     if law not in (*LAWS, "auto"):
         raise ValueError(f"law = {law!r}: expected one of {(*LAWS, 'auto')}")
     _check_level(level)
-    n_par = 3 if law in ("even", "odd") else 4
+    n_par = {"even": 3, "odd": 3, "auto": 3, "two-mode+": 5}.get(law, 4)
     _check_data(data, n_par + 1)
     top = float(data.lambdas[-1])
     x = data.lambdas / top
@@ -348,7 +358,8 @@ def predict_angle(
     if theta[k] - theta[0] > _FOLD_RISE and x.size - k >= n_par + 1:
         x, theta = x[k:], theta[k:]
     fits = [(name, _fit_law(name, x, theta))
-            for name in (("even", "two-mode") if law == "auto" else (law,))]
+            for name in (AUTO_LAWS if law == "auto" else (law,))
+            if law != "auto" or x.size > {"even": 3, "two-mode+": 5}.get(name, 4) + 1]
     fits = [(name, res) for name, res in fits if res is not None]
     if not fits:
         raise ValueError("angle data: no law with a boundary above the data fits; "

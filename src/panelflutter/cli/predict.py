@@ -22,7 +22,7 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
 @bc_option
 @click.option("--upto", type=FiniteFloat(0.0, strict=True), required=True,
               help="Largest lambda of the data, as a fraction of the true boundary (0 < f < 1).")
-@click.option("--points", type=click.IntRange(min=5), default=12, show_default=True,
+@click.option("--points", type=click.IntRange(min=6), default=20, show_default=True,
               help="Number of sub-critical lambda values.")
 @click.option("--start", type=FiniteFloat(0.0), default=0.0, show_default=True,
               help="First lambda as a fraction of the largest (0: top / points).")
@@ -35,7 +35,7 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
               "[default: exact model vectors, or 5 sensors with --noise].")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
 @click.option("--method", type=click.Choice(METHODS), default="angle", show_default=True)
-@click.option("--law", type=click.Choice(LAWS), default="even", show_default=True,
+@click.option("--law", type=click.Choice((*LAWS, "auto")), default="even", show_default=True,
               help="Angle law (see panelflutter.predict).")
 @click.option("--level", type=FiniteFloat(0.0, strict=True), default=0.9, show_default=True,
               help="Confidence level of the interval.")
