@@ -114,3 +114,13 @@ def test_simulate_validation(kwargs, needle):
 def test_feedback_validation():
     with pytest.raises(ValueError, match="gain"):
         Feedback(np.eye(4), np.zeros((4, 4)))
+
+
+def test_paper_demo_with_the_control_module():
+    # the real design_lqr on the paper's SI panel, piezo voltages, g_a growing with lambda
+    from panelflutter.supervisor import paper_demo
+
+    res, lam_cr = paper_demo(end_factor=1.35, steps=1000)
+    assert not res.fluttered and res.lambda_max_stable >= 1.3 * lam_cr
+    assert res.lead_time is not None and res.lead_time > 0.05 * lam_cr
+    assert res.peak_voltage is not None and 0 < res.peak_voltage < 250.0  # E_max t_p = 250 V

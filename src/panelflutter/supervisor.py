@@ -10,8 +10,9 @@ the prediction interval, the cautious choice) it asks the controller factory for
 ``max(design pressure, lambda + spacing)`` (gain scheduling for the coming pressure).
 
 The panel is simulated throughout (:mod:`panelflutter.simulate`, exponential midpoint steps); it
-is declared fluttering once its state norm has grown by ``flutter_growth`` over its lowest value
-so far (a linear panel below its boundary only decays, at g_a / 2 with aerodynamic damping).
+is declared fluttering once its energy norm sqrt(Q^T K Q + Q'^T M Q') has grown by
+``flutter_growth`` over its lowest value so far (a linear panel below its boundary only
+decays, at g_a / 2 with aerodynamic damping).
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ class SupervisorResult:
     peak_input : largest |u| of the feedback (system units: force / moment per DOF).
     peak_voltage : largest |V| from ``voltage`` (None without it).
     max_growth_rate : largest real part of the frozen closed-loop eigenvalues along the ramp.
-    t, lambdas, norm : the time history of the state norm (for plots).
+    t, lambdas, norm : the time history of the energy norm (for plots; NaN after flutter).
     predictions : (lambda, Prediction) pairs made along the ramp.
     """
 
@@ -145,8 +146,13 @@ def supervise(
     t = np.linspace(0.0, duration, steps + 1)
     lams = lam0 + (lam1 - lam0) * t / duration
     x = initial_disturbance(system)
+    energy = sla.block_diag(system.stiffness, system.mass)
+
+    def norm(v: np.ndarray) -> float:
+        return float(np.sqrt(v @ energy @ v))
+
     norms = np.empty(t.size)
-    norms[0] = np.linalg.norm(x)
+    norms[0] = norm(x)
     samples: list[tuple[float, np.ndarray, np.ndarray, np.ndarray | None]] = []
     predictions: list[tuple[float, Prediction]] = []
     next_sample = lam0 if lam0 > 0 else dl
@@ -187,7 +193,7 @@ def supervise(
         phi = sla.expm(f * h)
         for k in range(k0, k1):
             x = phi @ x
-            norms[k + 1] = np.linalg.norm(x)
+            norms[k + 1] = norm(x)
             if fb is not None:
                 u = fb.gain @ x
                 peak_u = max(peak_u, float(np.max(np.abs(u))))
@@ -218,3 +224,56 @@ def _predict(
         return predict(data, method)  # type: ignore[arg-type]
     except ValueError:
         return None
+
+
+def lqr_factory(
+    system: PanelSystem, layout: Any, q: float, r: float, **options: Any
+) -> ControllerFactory:
+    """A controller factory from the control module: design pressure -> ``design_lqr(...)``."""
+    from panelflutter.control import design_lqr
+
+    def factory(design_pressure: float) -> Any:
+        return design_lqr(system, layout, design_pressure, q, r, **options)
+
+    return factory
+
+
+def paper_demo(
+    *,
+    elements: int = 4,
+    layout: str = "all",
+    q: float = 1e-5,
+    end_factor: float = 1.4,
+    periods: float = 80.0,
+    steps: int = 2000,
+    mach: float = 2.0,
+    velocity: float = 590.0,
+    **options: Any,
+) -> tuple[SupervisorResult, float]:
+    """The supervised ramp on the paper's panel (SI, seconds) with the control module's LQR.
+
+    The ramp runs from 0 to ``end_factor`` times the uncontrolled boundary over ``periods``
+    units of 1 / omega_0 (omega_0 = sqrt(D / (rho h a^4))); the aerodynamic damping g_a of
+    Eq. (5) grows with lambda at fixed Mach number and speed (g_a = lambda (M^2 - 2) /
+    (M^2 - 1) sqrt(D / (rho h)) / (U a)); the voltages are those of the paper's piezo layers
+    (:func:`panelflutter.piezo.voltages`).  Returns the result and the uncontrolled lambda_cr.
+    """
+    from panelflutter.control import actuator_layout
+    from panelflutter.flutter import flutter_boundary
+    from panelflutter.paper import DEFAULT_CALIBRATION, PAPER_PIEZO, paper_system
+    from panelflutter.piezo import voltages
+
+    cal = DEFAULT_CALIBRATION
+    system = paper_system(cal, elements)
+    panel = cal.panel()
+    lam_cr = flutter_boundary(pencil(system), orientation=False).lambda_cr
+    kappa = ((mach**2 - 2) / (mach**2 - 1) * np.sqrt(panel.bending_rigidity / panel.mass_per_area)
+             / (velocity * panel.length))
+    act = actuator_layout(layout, elements, cal.actuator_model)
+    res = supervise(
+        system, lqr_factory(system, act, q, cal.r), ramp=(0.0, end_factor * lam_cr),
+        duration=periods / np.sqrt(system.frequency_scale), steps=steps,
+        damping=lambda lam: kappa * lam,
+        voltage=lambda u: voltages(u, PAPER_PIEZO, cal.thickness), **options,
+    )
+    return res, lam_cr
