@@ -69,3 +69,26 @@ def test_simulate_ramp_text(capsys):
     code, out, _ = run(capsys, "simulate", "-n", "4", "--ramp", "0", "200", "--duration", "1",
                        "--steps", "100")
     assert code == 0 and "n/a (ramp)" in out
+
+
+def test_predict_controlled_paper_panel(capsys):
+    # Table 1 row A_c = 400, q = 1e-5 (all elements): the angle law within 1 % from 70 %
+    code, out, _ = run(capsys, "predict", "-n", "4", "--upto", "0.7", "--layout", "all",
+                       "--ac", "400", "--q", "1e-5", "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["controlled"] == {"layout": "all", "ac": 400.0, "q": 1e-5}
+    assert data["lambda_cr_true"] > 500 and abs(data["relative_error"]) < 0.01
+
+
+def test_simulate_controlled_decays_above_the_uncontrolled_boundary(capsys):
+    code, out, _ = run(capsys, "simulate", "-n", "4", "--lambda", "450", "--duration", "10",
+                       "--steps", "2000", "--layout", "all", "--ac", "450", "--q", "1e-5",
+                       "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["time_unit"] == "s" and data["growth_rate_measured"] < 0
+    assert data["growth_rate_measured"] == pytest.approx(data["growth_rate_eigenvalues"],
+                                                         rel=0.05)
+    code, _, err = run(capsys, "simulate", "-n", "4", "--lambda", "450", "--layout", "all")
+    assert code == 2 and "--ac" in err

@@ -212,6 +212,7 @@ def measure(
     noise: float = 0.0,
     frequency_noise: float | None = None,
     rng: np.random.Generator | None = None,
+    modes: tuple[int, int] = (1, 2),
 ) -> ModalData:
     """Mode shapes observed at sensors with relative Gaussian noise, and noisy eigenvalues.
 
@@ -230,6 +231,7 @@ def measure(
     noise : relative mode-shape noise level (0.01 = 1 %).
     frequency_noise : relative noise on Omega (default ``noise / 10``).
     rng : the random generator (``numpy.random.default_rng(seed)``).
+    modes : the 1-based numbers of the two (coalescing) modes at the first lambda.
     """
     if not (np.isfinite(noise) and noise >= 0):
         raise ValueError(f"noise = {noise!r}: expected a finite number >= 0")
@@ -241,7 +243,7 @@ def measure(
             f"system: expected the system of the pencil ({p.n_dofs} DOFs), got {system.n_dofs}"
         )
     g = np.random.default_rng() if rng is None else rng
-    exact = sample(p, lambdas)
+    exact = sample(p, lambdas, modes=modes)
     c = sensor_matrix(system, sensor_positions(system, sensors))
     y = np.einsum("kd,pdm->pkm", c, exact.shapes.real)
     rms = np.sqrt(np.mean(y**2, axis=1, keepdims=True))

@@ -1,8 +1,8 @@
 """``panelflutter predict``: the flutter boundary predicted from sub-critical modal data.
 
-Control options (``--layout``, ``--ac``, ``--q``) are not offered yet: they need the control
-module (issue 3), which is not on main; the library predictors already take any pencil,
-including ``pencil(system, stiffness_change=Delta K)``.
+With ``--layout``, ``--ac`` and ``--q`` the panel is the paper's (SI, calibrated defaults of
+:mod:`panelflutter.paper`) with the stiffness change Delta K = -Bu G1 of the LQR designed at A_c
+(as in the paper's tables); the predictors see only the pencil.
 """
 
 from __future__ import annotations
@@ -10,9 +10,9 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from panelflutter.assembly import assemble
+from panelflutter.assembly import PanelSystem, assemble
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
-from panelflutter.eigen import pencil
+from panelflutter.eigen import Pencil, pencil
 from panelflutter.flutter import flutter_boundary
 from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, sample
 
@@ -35,29 +35,42 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
               "[default: exact model vectors, or 5 sensors with --noise].")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the noise.")
 @click.option("--method", type=click.Choice(METHODS), default="angle", show_default=True)
-@click.option("--law", type=click.Choice((*LAWS, "auto")), default="even", show_default=True,
-              help="Angle law (see panelflutter.predict).")
+@click.option("--law", type=click.Choice((*LAWS, "auto")), default=None,
+              help="Angle law (see panelflutter.predict) [default: even, auto with control].")
+@click.option("--layout", default=None,
+              help="Control: actuated elements of the paper's panel (all, interior, ends, or "
+              "a list such as 1,4).")
+@click.option("--ac", type=FiniteFloat(), default=None, help="Control: design pressure A_c.")
+@click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Control: state weight q (paper's units).")
 @click.option("--level", type=FiniteFloat(0.0, strict=True), default=0.9, show_default=True,
               help="Confidence level of the interval.")
 @json_option
 def predict_command(
     elements: int, bc: str, upto: float, points: int, start: float, noise: float,
-    frequency_noise: float | None, sensors: str | None, seed: int, method: str, law: str,
-    level: float, as_json: bool,
+    frequency_noise: float | None, sensors: str | None, seed: int, method: str, law: str | None,
+    layout: str | None, ac: float | None, q_weight: float | None, level: float, as_json: bool,
 ) -> None:
     """Predict lambda_cr from the two lowest modes at POINTS lambdas up to UPTO x lambda_cr."""
     if not upto < 1:
         raise click.BadParameter(f"{upto!r}: expected a fraction < 1", param_hint="--upto")
-    system = assemble(elements, bc)
-    p = pencil(system)
-    true = flutter_boundary(p, orientation=False)
+    controlled = (layout, ac, q_weight) != (None, None, None)
+    if controlled:
+        if None in (layout, ac, q_weight):
+            raise click.UsageError("control needs all of --layout, --ac and --q")
+        system, p = _controlled(elements, bc, str(layout), float(ac), float(q_weight))  # type: ignore[arg-type]
+    else:
+        system = assemble(elements, bc)
+        p = pencil(system)
+    law = law or ("auto" if controlled else "even")
+    true = flutter_boundary(p, orientation=False, lambda_max=5000.0)
     lam = data_lambdas(upto * true.lambda_cr, points, start)
     if sensors is None and noise == 0 and frequency_noise is None:
-        data = sample(p, lam)
+        data = sample(p, lam, modes=true.mode_pair)
         where = "model"
     else:
         spec = sensors or "5"
-        data = measure(p, system, lam, sensors=spec, noise=noise,
+        data = measure(p, system, lam, sensors=spec, noise=noise, modes=true.mode_pair,
                        frequency_noise=frequency_noise, rng=np.random.default_rng(seed))
         where = spec
     pred = predict(data, method, law=law, level=level)  # type: ignore[arg-type]
@@ -78,6 +91,8 @@ def predict_command(
             "sensors": where,
             "noise": noise,
             "seed": seed,
+            "mode_pair": list(true.mode_pair),
+            "controlled": {"layout": layout, "ac": ac, "q": q_weight} if controlled else None,
             "elements": elements,
             "bc": bc,
         })
@@ -88,3 +103,22 @@ def predict_command(
             f"by {method}; true {true.lambda_cr:.6g}, error {100 * rel:+.3f} %, "
             f"lead time {pred.lead_time:.4g} from data up to {pred.lambda_top:.6g}"
         )
+
+
+def _controlled(
+    elements: int, bc: str, layout: str, ac: float, q: float
+) -> tuple[PanelSystem, Pencil]:
+    """The paper's panel with the stiffness change of the LQR designed at A_c."""
+    from dataclasses import replace
+
+    from panelflutter.assembly import assemble_panel
+    from panelflutter.control import actuator_layout, design_lqr
+    from panelflutter.model import BoundaryConditions
+    from panelflutter.paper import DEFAULT_CALIBRATION as CAL
+
+    panel = replace(CAL.panel(), bc=BoundaryConditions.parse(bc))
+    system = assemble_panel(panel, elements)
+    spec = [int(e) for e in layout.split(",")] if layout[:1].isdigit() else layout
+    act = actuator_layout(spec, elements, CAL.actuator_model)
+    design = design_lqr(system, act, ac, q, CAL.r)
+    return system, pencil(system, stiffness_change=design.stiffness_change)

@@ -1,8 +1,10 @@
 """``panelflutter simulate``: time response of the panel, growth rate vs the eigenvalues.
 
-Controlled simulations (LQR feedback from the control module) are not offered on the command
-line yet: the control module (issue 3) is not on main; :func:`panelflutter.simulate.simulate`
-already takes a feedback (Bu, G) or a Delta K.
+Uncontrolled, the nondimensional panel is simulated in tau = t sqrt(D / (rho h a^4)).  With
+``--layout``, ``--ac`` and ``--q`` the paper's SI panel (calibrated defaults of
+:mod:`panelflutter.paper`) is simulated with the full LQR feedback u = G x (or only its stiffness
+part with ``--stiffness-only``); time is then in seconds (``--duration`` stays in units of tau
+and is converted), growth rates are per second.
 """
 
 from __future__ import annotations
@@ -10,10 +12,10 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from panelflutter.assembly import assemble
+from panelflutter.assembly import PanelSystem, assemble
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
 from panelflutter.io import atomic_path
-from panelflutter.simulate import eigen_growth_rate, simulate
+from panelflutter.simulate import Feedback, eigen_growth_rate, simulate
 
 
 @click.command("simulate")
@@ -31,12 +33,19 @@ from panelflutter.simulate import eigen_growth_rate, simulate
 @click.option("--x", "x_pos", type=FiniteFloat(0.0), default=0.75, show_default=True,
               help="Position x / a of the plotted deflection.")
 @click.option("--png", default=None, help="Write the response plot to this PNG file.")
+@click.option("--layout", default=None,
+              help="Control: actuated elements of the paper's panel (all, interior, ends, 1,4).")
+@click.option("--ac", type=FiniteFloat(), default=None, help="Control: design pressure A_c.")
+@click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Control: state weight q (paper's units).")
+@click.option("--stiffness-only", is_flag=True, help="Control: feed back only G1 (Delta K).")
 @click.option("--frames", default=None,
               help="Write t, x and the deflected shapes (animation frames) to this .npz file.")
 @json_option
 def simulate_command(
     elements: int, bc: str, lam: float | None, ramp: tuple[float, float] | None,
     duration: float, steps: int, damping: float, x_pos: float, png: str | None,
+    layout: str | None, ac: float | None, q_weight: float | None, stiffness_only: bool,
     frames: str | None, as_json: bool,
 ) -> None:
     """Simulate Eq. (3) with damping from an initial disturbance (at --lambda or on a --ramp)."""
@@ -44,16 +53,29 @@ def simulate_command(
         raise click.UsageError("give exactly one of --lambda and --ramp")
     if not x_pos <= 1:
         raise click.BadParameter(f"{x_pos!r}: expected a position in [0, 1]", param_hint="--x")
-    system = assemble(elements, bc)
-    resp = simulate(system, lam=lam, ramp=ramp, duration=duration, steps=steps, damping=damping)
+    fb = None
+    unit = "tau"
+    if (layout, ac, q_weight) != (None, None, None):
+        if None in (layout, ac, q_weight):
+            raise click.UsageError("control needs all of --layout, --ac and --q")
+        system, fb = _controlled(elements, bc, str(layout), float(ac), float(q_weight))  # type: ignore[arg-type]
+        if stiffness_only:
+            fb = fb.stiffness_only()
+        duration = duration / float(np.sqrt(system.frequency_scale))
+        unit = "s"
+    else:
+        system = assemble(elements, bc)
+    resp = simulate(system, lam=lam, ramp=ramp, duration=duration, steps=steps, damping=damping,
+                    feedback=fb)
     lam_end = float(resp.lambdas[-1])
     measured = resp.growth_rate() if lam is not None else None
-    predicted = eigen_growth_rate(system, lam_end, damping=damping)
+    predicted = eigen_growth_rate(system, lam_end, damping=damping, feedback=fb)
+    x_pos = x_pos * system.length
     if png:
         from panelflutter.report.figures import save
         from panelflutter.report.response import response_figure
 
-        save(response_figure(resp, x_pos, "tau"), png)
+        save(response_figure(resp, x_pos, unit), png)
     if frames:
         with atomic_path(frames) as tmp, open(tmp, "wb") as fh:
             np.savez(fh, t=resp.t, x=resp.x, shapes=resp.shapes, lambdas=resp.lambdas)
@@ -63,12 +85,31 @@ def simulate_command(
             "growth_rate_eigenvalues": predicted,
             "lambda_end": lam_end,
             "peak_deflection": float(np.max(np.abs(resp.deflection(x_pos)))),
-            "time_unit": "tau",
+            "time_unit": unit,
+            "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
             "damping": damping,
             "elements": elements,
             "bc": bc,
         })
     else:
         rate = "n/a (ramp)" if measured is None else f"{measured:.6g}"
-        click.echo(f"growth rate measured {rate}, eigenvalues {predicted:.6g} per tau "
+        click.echo(f"growth rate measured {rate}, eigenvalues {predicted:.6g} per {unit} "
                    f"at lambda = {lam_end:.6g}")
+
+
+def _controlled(
+    elements: int, bc: str, layout: str, ac: float, q: float
+) -> tuple[PanelSystem, Feedback]:
+    """The paper's SI panel and the full LQR feedback designed at A_c."""
+    from dataclasses import replace
+
+    from panelflutter.assembly import assemble_panel
+    from panelflutter.control import actuator_layout, design_lqr
+    from panelflutter.model import BoundaryConditions
+    from panelflutter.paper import DEFAULT_CALIBRATION as CAL
+
+    panel = replace(CAL.panel(), bc=BoundaryConditions.parse(bc))
+    system = assemble_panel(panel, elements)
+    spec = [int(e) for e in layout.split(",")] if layout[:1].isdigit() else layout
+    design = design_lqr(system, actuator_layout(spec, elements, CAL.actuator_model), ac, q, CAL.r)
+    return system, Feedback(design.input_matrix, design.gain)
