@@ -29,9 +29,18 @@ lambda_cr / lambda_top, are
 * ``"even"`` (default):  tan^2 theta = (r^2 - x^2) (b0 + b1 x^2) / x^2, i.e. (*) with L ~ x,
   Delta even and a slowly varying factor b0 + b1 x^2 that absorbs the higher modes;
 * ``"odd"``:  tan^2 theta = (r - x) (b0 + b1 x) / x^2 (Delta a general quadratic);
-* ``"general"``:  tan^2 theta = (r - x) (b0 + b1 x) / (x - x0)^2, the pole x0 (where the two
-  modes are orthogonal, theta = 90 deg) free, for controlled panels whose modes are not
-  orthogonal at lambda = 0.
+* ``"general"``:  tan^2 theta = (r - x) exp(b0 + b1 x) / (x - x0)^2, the pole x0 (where the
+  two modes are orthogonal, theta = 90 deg) free, for controlled panels whose modes are not
+  orthogonal at lambda = 0;
+* ``"two-mode"``:  tan^2 theta = e^b0 (r - x) (x - x2) / (x - x0)^2, which is (*) itself with
+  both roots of Delta (r and x2 < data) and the pole x0 free (4 parameters);
+* ``"two-mode+"``: the same times exp(b3 x) (b3 bounded), a slowly varying factor for the
+  higher modes (5 parameters);
+* ``"auto"``: ``"even"``, ``"two-mode"`` or ``"two-mode+"``, whichever has the smallest
+  corrected AIC.
+
+The slowly varying factors are written exp(b0 + b1 x) (b1 bounded): a polynomial factor could
+vanish and plant a spurious boundary, an unbounded exponential could mimic the root.
 
 The law is fitted to the measured angles (residuals in theta, by ``scipy.optimize.least_squares``)
 and its root r is the prediction.  Fitting theta itself with a straight line, or theta^2 or
@@ -59,7 +68,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -69,8 +78,14 @@ from panelflutter.assembly import PanelSystem
 from panelflutter.eigen import Pencil, angle_between, sweep
 from panelflutter.elements import hermite_shape_functions
 
-LAWS = ("even", "odd", "general")
+LAWS = ("even", "odd", "general", "two-mode", "two-mode+")
+#: The candidates of ``law="auto"``.
+AUTO_LAWS = ("even", "two-mode", "two-mode+")
 METHODS = ("angle", "discriminant")
+#: Bound on b1, the slope of the log of the law's slowly varying factor.
+MAX_SLOPE = 1.0
+#: Largest lambda_cr / lambda_top a fit may return (beyond it the data do not constrain it).
+R_MAX = 5.0
 #: Factor applied to the delta-method half-width (calibrated for coverage, see module docstring).
 INTERVAL_INFLATION = 1.0
 
@@ -197,6 +212,7 @@ def measure(
     noise: float = 0.0,
     frequency_noise: float | None = None,
     rng: np.random.Generator | None = None,
+    modes: tuple[int, int] = (1, 2),
 ) -> ModalData:
     """Mode shapes observed at sensors with relative Gaussian noise, and noisy eigenvalues.
 
@@ -215,6 +231,7 @@ def measure(
     noise : relative mode-shape noise level (0.01 = 1 %).
     frequency_noise : relative noise on Omega (default ``noise / 10``).
     rng : the random generator (``numpy.random.default_rng(seed)``).
+    modes : the 1-based numbers of the two (coalescing) modes at the first lambda.
     """
     if not (np.isfinite(noise) and noise >= 0):
         raise ValueError(f"noise = {noise!r}: expected a finite number >= 0")
@@ -226,7 +243,7 @@ def measure(
             f"system: expected the system of the pencil ({p.n_dofs} DOFs), got {system.n_dofs}"
         )
     g = np.random.default_rng() if rng is None else rng
-    exact = sample(p, lambdas)
+    exact = sample(p, lambdas, modes=modes)
     c = sensor_matrix(system, sensor_positions(system, sensors))
     y = np.einsum("kd,pdm->pkm", c, exact.shapes.real)
     rms = np.sqrt(np.mean(y**2, axis=1, keepdims=True))
@@ -251,8 +268,12 @@ def _law_model(law: str, x: np.ndarray, params: np.ndarray) -> np.ndarray:
     elif law == "odd":
         disc = (r - x) * np.exp(b0 + b1 * x)
         pole = x
-    else:
+    elif law == "general":
         disc = (r - x) * np.exp(b0 + b1 * x)
+        pole = x - params[3]
+    else:  # "two-mode": (*) exactly, Delta = c (r - x) (x - x2), L = x - x0 (+ a slow factor)
+        slow = params[4] * x if params.size > 4 else 0.0
+        disc = (r - x) * (x - b1) * np.exp(b0 + slow)
         pole = x - params[3]
     return np.arctan2(np.sqrt(np.maximum(disc, 0.0)), np.abs(pole))
 
@@ -264,50 +285,92 @@ def _interval(
     return value - half, value + half
 
 
+def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
+    """Least-squares fit of ``law`` (residuals in theta); the best of a few starts, or None."""
+    if law in ("even", "odd") and x[0] == 0:
+        x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
+
+    def residual(q: np.ndarray) -> np.ndarray:
+        return _law_model(law, x, q) - theta
+
+    # the factor exp(b0 + b1 x) must stay slowly varying (|b1| <= MAX_SLOPE), else it can mimic
+    # the root and r runs away; the pole stays below the data
+    four = law in ("general", "two-mode", "two-mode+")
+    below = x[0] * (1 - 1e-9)
+    if law == "two-mode":
+        lo, hi = [1.0, -np.inf, -50.0, -1.0], [R_MAX, np.inf, below, below]
+    elif law == "two-mode+":
+        lo, hi = [1.0, -np.inf, -50.0, -1.0, -MAX_SLOPE], [R_MAX, np.inf, below, below, MAX_SLOPE]
+    else:
+        lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if four else [])
+        hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if four else [])
+    best = None
+    for r0 in (1.1, 1.3, 1.6, 2.2):
+        b1 = -r0 if law.startswith("two-mode") else 0.0
+        extra = [0.0] if law == "two-mode+" else []
+        starts = [[r0, 0.0, b1]] if not four else [
+            [r0, 0.0, b1, x0, *extra] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
+        for q0 in starts:
+            try:
+                res = least_squares(residual, np.array(q0, dtype=float), bounds=(lo, hi))
+            except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - defensive
+                continue
+            if res.x[0] < R_MAX * (1 - 1e-6) and (best is None or res.cost < best.cost):
+                best = res
+    return best
+
+
+def _aicc(res: Any) -> float:
+    n, k = res.fun.size, res.x.size
+    rss = max(float(res.fun @ res.fun), 1e-300)
+    return n * np.log(rss / n) + 2 * k + 2 * k * (k + 1) / max(n - k - 1, 1)
+
+
+#: A rise of the angle by more than this (radians) before its maximum marks a fold at 90 deg.
+_FOLD_RISE = np.radians(5.0)
+
+
 def predict_angle(
-    data: ModalData, *, law: Literal["even", "odd", "general"] = "even", level: float = 0.9
+    data: ModalData,
+    *,
+    law: Literal["even", "odd", "general", "two-mode", "auto"] = "even",
+    level: float = 0.9,
 ) -> Prediction:
     """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
+
+    If the angle first rises (a controlled panel whose modes become orthogonal, theta = 90 deg,
+    at some lambda_0 > 0; the folded angle then falls), only the data from its maximum on are
+    used.  ``law="auto"`` fits the :data:`AUTO_LAWS` and keeps the one with the smallest corrected
+    Akaike information criterion.
 
     Raises
     ------
     ValueError
         On bad data, or when no law with a root above the data fits (angles not decreasing).
     """
-    if law not in LAWS:
-        raise ValueError(f"law = {law!r}: expected one of {LAWS}")
+    if law not in (*LAWS, "auto"):
+        raise ValueError(f"law = {law!r}: expected one of {(*LAWS, 'auto')}")
     _check_level(level)
-    n_par = 4 if law == "general" else 3
+    n_par = {"even": 3, "odd": 3, "auto": 3, "two-mode+": 5}.get(law, 4)
     _check_data(data, n_par + 1)
     top = float(data.lambdas[-1])
-    if top <= 0:
-        raise ValueError("lambdas: expected a largest value > 0")
     x = data.lambdas / top
     theta = data.angles()
-    if law != "general" and x[0] == 0:
-        x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
-
-    def residual(q: np.ndarray) -> np.ndarray:
-        return _law_model(law, x, q) - theta
-
-    best = None
-    for r0 in (1.1, 1.3, 1.6, 2.2):
-        starts = [[r0, 0.0, 0.0]] if law != "general" else [
-            [r0, 0.0, 0.0, x0] for x0 in (0.0, 0.5 * x[0] if x[0] > 0 else -0.1)]
-        for q0 in starts:
-            try:
-                res = least_squares(residual, np.array(q0, dtype=float), method="lm")
-            except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - defensive
-                continue
-            if res.x[0] > 1.0 and (best is None or res.cost < best.cost):
-                best = res
-    if best is None:
+    k = int(np.argmax(theta))
+    if theta[k] - theta[0] > _FOLD_RISE and x.size - k >= n_par + 1:
+        x, theta = x[k:], theta[k:]
+    fits = [(name, _fit_law(name, x, theta))
+            for name in (AUTO_LAWS if law == "auto" else (law,))
+            if law != "auto" or x.size > {"even": 3, "two-mode+": 5}.get(name, 4) + 1]
+    fits = [(name, res) for name, res in fits if res is not None]
+    if not fits:
         raise ValueError("angle data: no law with a boundary above the data fits; "
                          "is the angle decreasing?")
-    dof = x.size - n_par
+    name, best = min(fits, key=lambda f: _aicc(f[1]))
+    dof = best.fun.size - best.x.size
     se = _standard_error(best.jac, best.fun, dof)[0] * top
     lam_cr = float(best.x[0] * top)
-    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "angle", law, top, se)
+    return Prediction(lam_cr, _interval(lam_cr, se, dof, level), level, "angle", name, top, se)
 
 
 def _standard_error(jac: np.ndarray, resid: np.ndarray, dof: int) -> np.ndarray:
@@ -360,7 +423,7 @@ def predict(
     data: ModalData,
     method: Literal["angle", "discriminant"] = "angle",
     *,
-    law: Literal["even", "odd", "general"] = "even",
+    law: Literal["even", "odd", "general", "two-mode", "auto"] = "even",
     level: float = 0.9,
 ) -> Prediction:
     """Predict lambda_cr with ``method`` (``"angle"`` or ``"discriminant"``)."""
