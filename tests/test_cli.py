@@ -84,3 +84,13 @@ def test_no_instability_is_a_clear_message(capsys):
 def test_version(capsys):
     code, out, _ = run(capsys, "--version")
     assert code == 0 and out.startswith("panelflutter, version ")
+
+
+def test_boundary_reduced_and_methods(capsys):
+    code, out, _ = run(capsys, "boundary", "-n", "60", "--reduced-modes", "24", "--json")
+    red = json.loads(out)
+    assert code == 0 and red["modes"] == 24 and red["solves"] <= 15
+    code, out, _ = run(capsys, "boundary", "-n", "60", "--method", "scan", "--json")
+    scan = json.loads(out)
+    assert code == 0 and scan["modes"] is None and scan["method"] == "scan"
+    assert red["lambda_cr"] == pytest.approx(scan["lambda_cr"], rel=1e-6)

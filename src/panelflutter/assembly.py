@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from panelflutter.elements import (
     beam_element_aerodynamic,
@@ -149,6 +150,96 @@ def assemble(
         )
     m, k, a, g = (x[np.ix_(free, free)] for x in mats)
     return PanelSystem(m, k, a, g, free, n, bcs, length, bending_rigidity, mass_per_area)
+
+
+@dataclass(frozen=True, eq=False)
+class SparsePanelSystem:
+    """A :class:`PanelSystem` whose matrices are ``scipy.sparse`` CSC arrays (banded, 4 x 4
+    element blocks); for large models, see :func:`panelflutter.reduced.reduced_pencil`."""
+
+    mass: sp.csc_array
+    stiffness: sp.csc_array
+    aero: sp.csc_array
+    geometric: sp.csc_array
+    free_dofs: np.ndarray
+    n_elements: int
+    bc: BoundaryConditions
+    length: float = 1.0
+    bending_rigidity: float = 1.0
+    mass_per_area: float = 1.0
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of free DOFs."""
+        return len(self.free_dofs)
+
+    @property
+    def aero_scale(self) -> float:
+        """D / a^3 (see :attr:`PanelSystem.aero_scale`)."""
+        return self.bending_rigidity / self.length**3
+
+    @property
+    def load_scale(self) -> float:
+        """D / a^2 (see :attr:`PanelSystem.load_scale`)."""
+        return self.bending_rigidity / self.length**2
+
+    @property
+    def frequency_scale(self) -> float:
+        """D / (rho h a^4) (see :attr:`PanelSystem.frequency_scale`)."""
+        return self.bending_rigidity / (self.mass_per_area * self.length**4)
+
+    def dense(self) -> PanelSystem:
+        """The same system with dense matrices."""
+        m, k, a, g = (x.toarray() for x in (self.mass, self.stiffness, self.aero, self.geometric))
+        return PanelSystem(m, k, a, g, self.free_dofs, self.n_elements, self.bc, self.length,
+                           self.bending_rigidity, self.mass_per_area)
+
+
+def assemble_sparse(
+    n_elements: int,
+    bc: BoundaryConditions | str = "ss",
+    *,
+    length: float = 1.0,
+    bending_rigidity: float = 1.0,
+    mass_per_area: float = 1.0,
+) -> SparsePanelSystem:
+    """:func:`assemble` into sparse matrices, vectorised (no Python loop over elements).
+
+    Examples
+    --------
+    >>> s = assemble_sparse(4, "cc")
+    >>> bool(abs(s.dense().stiffness - assemble(4, "cc").stiffness).max() < 1e-12)
+    True
+    """
+    integer = isinstance(n_elements, int | np.integer) and not isinstance(n_elements, bool)
+    if not integer or n_elements < 1:
+        raise ValueError(f"n_elements = {n_elements!r}: expected an integer >= 1")
+    bcs = bc if isinstance(bc, BoundaryConditions) else BoundaryConditions.parse(bc)
+    n = int(n_elements)
+    le = length / n
+    local = (
+        beam_element_mass(le, mass_per_area),
+        beam_element_stiffness(le, bending_rigidity),
+        beam_element_aerodynamic(le),
+        beam_element_geometric(le),
+    )
+    ndof = 2 * (n + 1)
+    idx = 2 * np.arange(n)[:, None] + np.arange(4)[None, :]  # (N, 4) element DOFs
+    rows = np.repeat(idx, 4, axis=1).ravel()
+    cols = np.tile(idx, (1, 4)).ravel()
+    fixed = [d for d in _CONSTRAINED[bcs.leading]] + [2 * n + d for d in _CONSTRAINED[bcs.trailing]]
+    free = np.setdiff1d(np.arange(ndof), fixed)
+    if free.size < 2:
+        raise ValueError(
+            f"n_elements = {n}: a {bcs.code} panel needs more elements to have two free DOFs"
+        )
+    mats = []
+    for loc in local:
+        data = np.tile(loc.ravel(), n)
+        full = sp.csc_array(sp.coo_array((data, (rows, cols)), shape=(ndof, ndof)))
+        mats.append(sp.csc_array(full[free][:, free]))
+    m, k, a, g = mats
+    return SparsePanelSystem(m, k, a, g, free, n, bcs, length, bending_rigidity, mass_per_area)
 
 
 def assemble_panel(panel: Panel, n_elements: int) -> PanelSystem:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
@@ -30,6 +31,10 @@ class Pencil:
 
     Build it with :func:`pencil`.  ``base`` and ``aero`` are already divided by the frequency
     scale, so the eigenvalues of (base + lambda aero, mass) are Omega^2 directly.
+
+    A reduced pencil (:func:`panelflutter.reduced.reduced_pencil`) acts on modal coordinates:
+    ``basis`` (n_physical x n_modes) maps them to the physical DOFs, ``physical_mass`` is the
+    physical M (dense or sparse); eigenvectors are always returned physical.
     """
 
     mass: np.ndarray
@@ -38,11 +43,18 @@ class Pencil:
     chol: np.ndarray
     base_std: np.ndarray
     aero_std: np.ndarray
+    basis: np.ndarray | None = None
+    physical_mass: Any = None
 
     @property
     def n_dofs(self) -> int:
-        """Number of DOFs."""
+        """Size of the eigenproblem (number of modes for a reduced pencil)."""
         return self.mass.shape[0]
+
+    @property
+    def mass_operator(self) -> Any:
+        """M acting on the physical eigenvectors (``physical_mass`` or ``mass``)."""
+        return self.mass if self.physical_mass is None else self.physical_mass
 
     def standard(self, lambdas: np.ndarray) -> np.ndarray:
         """Stack of standard-form matrices L^-1 (K0 + lambda Ka) L^-T, shape (P, n, n)."""
@@ -52,7 +64,8 @@ class Pencil:
     def to_physical(self, y: np.ndarray) -> np.ndarray:
         """Map standard-form eigenvectors (columns, any leading batch axes) to phi = L^-T y."""
         lt = self.chol.T
-        return np.linalg.solve(np.broadcast_to(lt, y.shape[:-2] + lt.shape), y)
+        phi = np.linalg.solve(np.broadcast_to(lt, y.shape[:-2] + lt.shape), y)
+        return phi if self.basis is None else np.matmul(self.basis, phi)
 
 
 def pencil(
@@ -142,8 +155,15 @@ def solve(p: Pencil, lam: float) -> EigenSolution:
     return EigenSolution(s.omega2[0], s.vectors[0])
 
 
+def _mass_dot(v1: np.ndarray, v2: np.ndarray, mass: Any) -> np.ndarray:
+    """v1^H M v2 over the last axis; M dense or ``scipy.sparse``."""
+    flat = v2.reshape(-1, v2.shape[-1])
+    mv2 = np.asarray(mass @ flat.T).T.reshape(v2.shape)
+    return np.sum(np.conj(v1) * mv2, axis=-1)
+
+
 def angle_between(
-    v1: np.ndarray, v2: np.ndarray, mass: np.ndarray | None = None
+    v1: np.ndarray, v2: np.ndarray, mass: Any = None
 ) -> np.ndarray:
     """Angle between eigenvectors (last axis), Eqs. (7) and (8), folded to [0, 90] degrees.
 
@@ -163,9 +183,9 @@ def angle_between(
         n1 = np.linalg.norm(v1, axis=-1)
         n2 = np.linalg.norm(v2, axis=-1)
     else:
-        dot = np.einsum("...i,ij,...j->...", np.conj(v1), mass, v2)
-        n1 = np.sqrt(np.abs(np.einsum("...i,ij,...j->...", np.conj(v1), mass, v1)))
-        n2 = np.sqrt(np.abs(np.einsum("...i,ij,...j->...", np.conj(v2), mass, v2)))
+        dot = _mass_dot(v1, v2, mass)
+        n1 = np.sqrt(np.abs(_mass_dot(v1, v1, mass)))
+        n2 = np.sqrt(np.abs(_mass_dot(v2, v2, mass)))
     c = np.clip(np.abs(dot) / (n1 * n2), 0.0, 1.0)
     return np.degrees(np.arccos(c))
 
@@ -238,7 +258,7 @@ def sweep(
     if not (1 <= i <= p.n_dofs and 1 <= j <= p.n_dofs and i != j):
         raise ValueError(f"modes = {modes!r}: expected two distinct mode numbers in 1..{p.n_dofs}")
     sol = track(solve_batch(p, lam))
-    mass = p.mass if inner_product == "mass" else None
+    mass = p.mass_operator if inner_product == "mass" else None
     ang = angle_between(sol.vectors[:, :, i - 1], sol.vectors[:, :, j - 1], mass)
     return Sweep(lam, sol.omega2, sol.vectors, ang, inner_product)
 

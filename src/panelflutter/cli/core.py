@@ -15,9 +15,11 @@ from panelflutter.cli.options import (
     elements_option,
     inplane_option,
     json_option,
+    make_pencil,
+    reduced_option,
 )
 from panelflutter.eigen import INNER_PRODUCTS, pencil, sweep
-from panelflutter.flutter import damped_flutter_boundary, flutter_boundary
+from panelflutter.flutter import METHODS, damped_flutter_boundary, flutter_boundary
 from panelflutter.io import write_atomic
 
 
@@ -29,14 +31,17 @@ from panelflutter.io import write_atomic
               show_default=True, help="Search limit for the instability.")
 @click.option("--damping", type=FiniteFloat(0.0), default=None,
               help="Also report the boundary with the aerodynamic damping g_a of Eq. (5).")
+@click.option("--method", type=click.Choice(METHODS), default="fast", show_default=True,
+              help="Boundary solver: fast (predictor-corrector, falls back to scan) or scan.")
+@reduced_option
 @json_option
 def boundary(
     elements: int, bc: str, inplane: float, lambda_max: float, damping: float | None,
-    as_json: bool,
+    method: str, reduced_modes: int | None, as_json: bool,
 ) -> None:
     """The flutter (or divergence) boundary by coalescence and by eigenvector orientation."""
-    p = pencil(assemble(elements, bc), inplane=inplane)
-    b = flutter_boundary(p, lambda_max=lambda_max)
+    p = make_pencil(elements, bc, inplane, reduced_modes)
+    b = flutter_boundary(p, lambda_max=lambda_max, method=method)
     damped = None if damping is None else damped_flutter_boundary(p, damping, lambda_max=lambda_max)
     out = {
         "lambda_cr": b.lambda_cr,
@@ -49,6 +54,7 @@ def boundary(
         "inplane": inplane,
         "solves": b.solves,
         "method": b.method,
+        "modes": p.n_dofs if p.basis is not None else None,
     }
     if damping is not None:
         out |= {"damping": damping, "lambda_cr_damped": damped}

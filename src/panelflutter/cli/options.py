@@ -51,6 +51,14 @@ inplane_option = click.option(
     "--inplane", type=FiniteFloat(), default=0.0, show_default=True,
     help="In-plane load R_x = N_x a^2 / D, compression positive.",
 )
+#: Element count above which ``--reduced-modes`` defaults to :data:`AUTO_REDUCED_MODES`.
+AUTO_REDUCED_ELEMENTS = 400
+AUTO_REDUCED_MODES = 48
+reduced_option = click.option(
+    "--reduced-modes", type=click.IntRange(min=0), default=None,
+    help="Solve on the K lowest in-vacuo modes (sparse assembly; 0 = dense full model). "
+    f"Default: {AUTO_REDUCED_MODES} above {AUTO_REDUCED_ELEMENTS} elements, else dense.",
+)
 json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 
 
@@ -72,3 +80,17 @@ def to_jsonable(x: Any) -> Any:
 def echo_json(data: dict[str, Any]) -> None:
     """Print exactly one JSON object on stdout."""
     click.echo(json.dumps(to_jsonable(data), sort_keys=False))
+
+
+def make_pencil(elements: int, bc: str, inplane: float, reduced_modes: int | None) -> Any:
+    """The dense pencil, or the reduced one (``--reduced-modes``, automatic for large N)."""
+    from panelflutter.assembly import assemble, assemble_sparse
+    from panelflutter.eigen import pencil
+    from panelflutter.reduced import reduced_pencil
+
+    if reduced_modes is None:
+        reduced_modes = AUTO_REDUCED_MODES if elements > AUTO_REDUCED_ELEMENTS else 0
+    if reduced_modes == 0:
+        return pencil(assemble(elements, bc), inplane=inplane)
+    system = assemble_sparse(elements, bc)
+    return reduced_pencil(system, min(reduced_modes, system.n_dofs), inplane=inplane)

@@ -30,6 +30,18 @@ def hermite_shape_functions(xi: np.ndarray, length: float) -> tuple[np.ndarray, 
     return n, dn
 
 
+def hermite_curvatures(xi: np.ndarray, length: float) -> np.ndarray:
+    """Second x-derivatives N'' of the cubic Hermite shape functions at ``xi``, shape (len(xi), 4).
+
+    The curvature w'' = N'' u is linear over the element, so two Gauss points integrate the
+    stiffness int D (N'' u)^2 exactly; :mod:`panelflutter.reduced` uses this factored form.
+    """
+    x = np.asarray(xi, dtype=float)
+    l = length
+    return np.stack([(12 * x - 6) / l**2, (6 * x - 4) / l,
+                     (6 - 12 * x) / l**2, (6 * x - 2) / l], axis=-1)
+
+
 def beam_element_stiffness(length: float, bending_rigidity: float) -> np.ndarray:
     """Bending stiffness, the integral of D N'' N''^T (Olson 1967)."""
     l = length
