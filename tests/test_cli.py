@@ -49,7 +49,10 @@ def test_sweep_json_csv_png(capsys, tmp_path):
     for name in ("fig3-eigenvalues.png", "fig3-angle.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["s.csv", "fig3-eigenvalues.png", "fig3-angle.png"])  # no temporary leftovers
+        ["s.csv", "s.csv.provenance.json", "fig3-eigenvalues.png", "fig3-angle.png"]
+    )  # no temporary leftovers; the CSV's provenance (version, input, time) beside it
+    side = json.loads((tmp_path / "s.csv.provenance.json").read_text())
+    assert side["input"]["points"] == 5 and side["command"] == "sweep" and side["created"]
 
 
 @pytest.mark.parametrize(
@@ -84,3 +87,13 @@ def test_no_instability_is_a_clear_message(capsys):
 def test_version(capsys):
     code, out, _ = run(capsys, "--version")
     assert code == 0 and out.startswith("panelflutter, version ")
+
+
+def test_boundary_reduced_and_methods(capsys):
+    code, out, _ = run(capsys, "boundary", "-n", "60", "--reduced-modes", "24", "--json")
+    red = json.loads(out)
+    assert code == 0 and red["modes"] == 24 and red["solves"] <= 15
+    code, out, _ = run(capsys, "boundary", "-n", "60", "--method", "scan", "--json")
+    scan = json.loads(out)
+    assert code == 0 and scan["modes"] is None and scan["method"] == "scan"
+    assert red["lambda_cr"] == pytest.approx(scan["lambda_cr"], rel=1e-6)

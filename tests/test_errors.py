@@ -1,0 +1,103 @@
+"""Bad input on every command: exit code 2 and one line on stderr, never a traceback.
+
+Commands landing later (control, predict, simulate, study, paper) add their rows here.
+"""
+
+import pytest
+
+from panelflutter.cli import main
+
+BAD = {
+    "boundary": [
+        (["-n", "0"], "--elements"),
+        (["-n", "-3"], "--elements"),
+        (["-n", "2.5"], "--elements"),
+        (["-n", "four"], "--elements"),
+        (["-n", "4", "--bc", "xx"], "bc = 'xx'"),
+        (["-n", "4", "--bc", "ff"], "bc = 'ff'"),
+        (["-n", "4", "--inplane", "nan"], "--inplane"),
+        (["-n", "4", "--inplane", "inf"], "--inplane"),
+        (["-n", "4", "--lambda-max", "-1"], "--lambda-max"),
+        (["-n", "4", "--lambda-max", "0"], "--lambda-max"),
+        (["-n", "4", "--lambda-max", "nan"], "--lambda-max"),
+        (["-n", "4", "--damping", "-0.5"], "--damping"),
+        (["-n", "4", "--damping", "inf"], "--damping"),
+        (["-n", "4", "--nosuch"], "No such option"),
+    ],
+    "sweep": [
+        (["-n", "0", "--lambda-max", "10"], "--elements"),
+        (["-n", "2.5", "--lambda-max", "10"], "--elements"),
+        (["-n", "4", "--bc", "sx", "--lambda-max", "10"], "bc = 'sx'"),
+        (["-n", "4", "--lambda-max", "-10"], "--lambda-max"),
+        (["-n", "4", "--lambda-max", "inf"], "--lambda-max"),
+        (["-n", "4", "--lambda-max", "10", "--points", "1"], "--points"),
+        (["-n", "4", "--lambda-max", "10", "--modes", "0"], "--modes"),
+        (["-n", "4", "--lambda-max", "10", "--inplane", "-inf"], "--inplane"),
+        (["-n", "4", "--lambda-max", "10", "--inner-product", "dot"], "--inner-product"),
+        (["-n", "4", "--lambda-max", "10", "--out", "/nonexistent/x.csv"], "does not exist"),
+        (["-n", "4", "--lambda-max", "10", "--png", "/nonexistent/fig"], "does not exist"),
+        (["-n", "4"], "--lambda-max"),
+    ],
+    "predict": [
+        (["-n", "0", "--upto", "0.5"], "--elements"),
+        (["-n", "1.5", "--upto", "0.5"], "--elements"),
+        (["-n", "4", "--bc", "qq", "--upto", "0.5"], "bc = 'qq'"),
+        (["-n", "4", "--upto", "1.2"], "--upto"),
+        (["-n", "4", "--upto", "0"], "--upto"),
+        (["-n", "4", "--upto", "nan"], "--upto"),
+        (["-n", "4", "--upto", "0.5", "--noise", "-1"], "--noise"),
+        (["-n", "4", "--upto", "0.5", "--noise", "inf"], "--noise"),
+        (["-n", "4", "--upto", "0.5", "--sensors", "1"], "sensors = 1"),
+        (["-n", "4", "--upto", "0.5", "--sensors", "abc", "--noise", "0.01"], "sensors = 'abc'"),
+        (["-n", "4", "--upto", "0.5", "--level", "1.5"], "level = 1.5"),
+        (["-n", "4", "--upto", "0.5", "--points", "4"], "--points"),
+        (["-n", "4", "--upto", "0.5", "--start", "-1"], "--start"),
+        (["-n", "4", "--upto", "0.5", "--method", "guess"], "--method"),
+        (["-n", "4"], "--upto"),
+    ],
+    "simulate": [
+        (["-n", "4"], "give exactly one of --lambda and --ramp"),
+        (["-n", "4", "--lambda", "10", "--ramp", "0", "1"], "give exactly one of"),
+        (["-n", "0", "--lambda", "10"], "--elements"),
+        (["-n", "4", "--bc", "zz", "--lambda", "10"], "bc = 'zz'"),
+        (["-n", "4", "--lambda", "-1"], "--lambda"),
+        (["-n", "4", "--lambda", "inf"], "--lambda"),
+        (["-n", "4", "--ramp", "0", "nan"], "--ramp"),
+        (["-n", "4", "--lambda", "10", "--x", "2"], "--x"),
+        (["-n", "4", "--lambda", "10", "--duration", "0"], "--duration"),
+        (["-n", "4", "--lambda", "10", "--steps", "0"], "--steps"),
+        (["-n", "4", "--lambda", "10", "--damping", "nan"], "--damping"),
+        (["-n", "4", "--lambda", "10", "--damping", "-1"], "--damping"),
+        (["-n", "4", "--lambda", "10", "--steps", "5", "--png", "/nonexistent/a.png"],
+         "does not exist"),
+        (["-n", "4", "--lambda", "10", "--steps", "5", "--frames", "/nonexistent/a.npz"],
+         "does not exist"),
+    ],
+    "run": [
+        ([], "CASE.toml"),
+        (["a.toml", "b.toml"], "unexpected extra argument"),
+    ],
+}
+
+CASES = [(cmd, args, needle) for cmd, rows in BAD.items() for args, needle in rows]
+
+
+@pytest.mark.parametrize(
+    ("cmd", "args", "needle"), CASES, ids=[f"{c}:{' '.join(a)}" for c, a, _ in CASES]
+)
+def test_bad_input_exit_2_one_line(capsys, cmd, args, needle):
+    code = main([cmd, *args])
+    out, err = capsys.readouterr()
+    assert code == 2, err
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("panelflutter: error: ")
+    assert "Traceback" not in err
+    assert needle in err
+
+
+def test_output_file_in_unwritable_place(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code = main(["sweep", "-n", "4", "--lambda-max", "10", "--out", str(blocker / "x.csv")])
+    _, err = capsys.readouterr()
+    assert code == 2 and err.count("\n") == 1 and "does not exist" in err
