@@ -220,3 +220,92 @@ def test_operating_point_example_reports_the_damping_of_eq5(capsys):
     by_hand = 2 * 20e3 * 2 * 0.25 / (3**0.5 * 3 * 600 * (d * 2700 * 0.002) ** 0.5)
     assert b["damping_parameter"] == pytest.approx(by_hand, rel=1e-12)
     assert b["stable"] is True and b["margin"] > 1
+
+
+def test_control_section_matches_the_control_command(capsys, tmp_path):
+    from panelflutter.paper import DEFAULT_CALIBRATION
+
+    paper = (Path(__file__).parent.parent / "examples" / "paper.toml").read_text()
+    head = paper.split("[boundary]")[0]
+    piezo = "[piezo]" + paper.split("[piezo]")[1].split("# Table 1")[0]
+    case = tmp_path / "c.toml"
+    case.write_text(head + piezo + """
+[[control]]
+layout = "ends"
+actuator_model = "patch"
+design_pressure = 300
+q = 1e-3
+r = 0.147
+lambda_max = 5000
+step = 5
+""")
+    code, out, err = run(capsys, "run", case, "--json")
+    assert code == 0, err
+    res = json.loads(out)["results"]["control"]
+    (mine,) = res["controllers"]
+    code, out, err = run(capsys, "control", "-n", "4", "--layout", "ends", "--ac", "300",
+                         "--q", "1e-3", "--r", "0.147", "--actuator-model", "patch", "--json")
+    assert code == 0, err
+    cli = json.loads(out)
+    assert cli["length"] == DEFAULT_CALIBRATION.length
+    for key in ("lambda_cr", "lambda_orientation", "lambda_cr_full", "lambda_lower_full",
+                "max_amplitude_within_limits", "moment_per_volt", "max_voltage"):
+        assert mine[key] == pytest.approx(cli[key], rel=1e-6), key
+    assert res["lambda_cr_uncontrolled"] == pytest.approx(cli["lambda_cr_uncontrolled"], rel=1e-9)
+    assert mine["voltages_per_unit_amplitude"] == pytest.approx(
+        cli["voltages_per_unit_amplitude"], rel=1e-6)
+    assert mine["kind"] == cli["kind"] and mine["elements"] == cli["actuated_elements"]
+    assert mine["excluded_modes"] == cli["excluded_modes"]
+
+
+def test_controlled_predict_and_simulate_match_the_commands(capsys, tmp_path):
+    paper = (Path(__file__).parent.parent / "examples" / "paper.toml").read_text()
+    case = tmp_path / "c.toml"
+    case.write_text(paper.split("[boundary]")[0] + """
+[[control]]
+layout = "all"
+actuator_model = "patch"
+design_pressure = 400
+q = 1e-4
+r = 0.147
+[predict]
+upto = 0.7
+controller = 0
+[simulate]
+lambda = 500
+duration = 2
+steps = 200
+controller = 0
+stiffness_only = true
+""")
+    code, out, err = run(capsys, "run", case, "--json")
+    assert code == 0, err
+    res = json.loads(out)["results"]
+    ctl = ["--layout", "all", "--ac", "400", "--q", "1e-4"]
+    code, out, err = run(capsys, "predict", "-n", "4", "--upto", "0.7", *ctl, "--json")
+    assert code == 0, err
+    cli = json.loads(out)
+    assert set(cli) == set(res["predict"])
+    # the commands build the panel from paper.py's factors, the case from pint's (last-bit
+    # differences in psi), which the controlled fit's standard error amplifies to ~3e-6
+    for key, value in cli.items():
+        if isinstance(value, float):
+            assert res["predict"][key] == pytest.approx(value, rel=1e-4), key
+    assert res["predict"]["lambda_cr_true"] == pytest.approx(cli["lambda_cr_true"], rel=1e-6)
+    assert res["predict"]["controlled"] == {"layout": "all", "ac": 400.0, "q": 1e-4}
+    args = ["-n", "4", "--lambda", "500", "--duration", "2", "--steps", "200", "--stiffness-only"]
+    code, out, err = run(capsys, "simulate", *args, *ctl, "--json")
+    assert code == 0, err
+    cli = json.loads(out)
+    assert set(cli) == set(res["simulate"]) and cli["time_unit"] == "s"
+    for key, value in cli.items():
+        if isinstance(value, float):
+            assert res["simulate"][key] == pytest.approx(value, rel=1e-6), key
+
+
+def test_controller_index_must_exist(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("[panel]\nelements = 4\n[predict]\nupto = 0.5\ncontroller = 1\n")
+    code, out, err = run(capsys, "run", case)
+    assert code == 2 and err.count("\n") == 1
+    assert "predict.controller = 1: expected the index of a [[control]] entry" in err

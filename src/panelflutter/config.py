@@ -48,6 +48,7 @@ from panelflutter.aero import PISTON_THEORY_MIN_ACCURATE_MACH, pressure_paramete
 from panelflutter.assembly import PanelSystem, assemble, assemble_panel
 from panelflutter.control import ActuatorLayout, actuator_layout
 from panelflutter.model import BoundaryConditions, Flow, Material, Panel
+from panelflutter.piezo import PiezoLayer
 from panelflutter.units import SI_UNITS, to_si
 
 #: The analyses a case can hold, in the order ``panelflutter run`` performs them.
@@ -174,6 +175,12 @@ class BoundarySpec(_Section):
     lambda_max: float = Field(5000.0, gt=0, description="Search limit for the instability.")
     damping: float | None = Field(None, ge=0, description="Also the boundary with the "
                                   "aerodynamic damping g_a of Eq. (5) (nondimensional).")
+    method: Literal["fast", "scan"] = Field(
+        "fast", description="Boundary solver: fast (predictor-corrector, falls back to the "
+        "scan) or scan.")
+    reduced_modes: int | None = Field(
+        None, ge=0, description="Solve on the K lowest in-vacuo modes (sparse assembly; 0 = "
+        "dense). Default: as panelflutter boundary (reduced only for large N).")
 
 
 class SweepSpec(_Section):
@@ -227,7 +234,7 @@ class PredictSpec(_Section):
 
     upto: float = Field(gt=0, lt=1, description="Largest lambda of the data, as a fraction of "
                         "the true boundary.")
-    points: int = Field(12, ge=5, description="Number of sub-critical lambda values.")
+    points: int = Field(20, ge=6, description="Number of sub-critical lambda values.")
     start: float = Field(0.0, ge=0, description="First lambda as a fraction of the largest "
                          "(0: top / points).")
     noise: float = Field(0.0, ge=0, description="Relative mode-shape noise (0.01 = 1 %).")
@@ -237,8 +244,12 @@ class PredictSpec(_Section):
                                       "or 'joints' (default: exact vectors, or 5 with noise).")
     seed: int = Field(0, description="Seed of the noise.")
     method: Literal["angle", "discriminant"] = Field("angle", description="Predictor.")
-    law: Literal["even", "odd", "general"] = Field("even", description="Angle law.")
+    law: Literal["even", "odd", "general", "auto"] | None = Field(
+        None, description="Angle law (default: even; auto with a controller).")
     level: float = Field(0.9, gt=0, lt=1, description="Confidence level of the interval.")
+    controller: int | None = Field(
+        None, ge=0, description="Index of a [[control]] entry whose stiffness change Delta K "
+        "the panel carries (0 = the first).")
 
     @field_validator("sensors", mode="before")
     @classmethod
@@ -260,6 +271,10 @@ class SimulateSpec(_Section):
     steps: int = Field(4000, ge=1, description="Number of time steps.")
     damping: float = Field(0.5, ge=0, description="Aerodynamic damping g_a of Eq. (5).")
     x: float = Field(0.75, ge=0, le=1, description="Position x / a of the reported deflection.")
+    controller: int | None = Field(
+        None, ge=0, description="Index of a [[control]] entry whose LQR feedback u = G x acts "
+        "(time then in seconds).")
+    stiffness_only: bool = Field(False, description="Feed back only G1 (Delta K), as the paper.")
 
     @field_validator("ramp", mode="before")
     @classmethod
@@ -280,6 +295,35 @@ class SimulateSpec(_Section):
         return self
 
 
+class PiezoSpec(_Section):
+    """``[piezo]``: the piezoelectric layer pair on the actuated elements (voltages of Eq. (4)).
+
+    With it every controller also reports the voltages its stiffness feedback needs for the
+    controlled flutter mode at unit amplitude, and the largest amplitude within the field limit.
+    """
+
+    thickness: Length = Field(description="Layer thickness t_p [m].")
+    youngs_modulus: Pressure = Field(description="Young's modulus E_p [Pa].")
+    poisson_ratio: float = Field(gt=-1, lt=0.5, description="Poisson's ratio nu_p.")
+    density: Density = Field(description="Mass density rho_p [kg/m^3] (the layers' mass is "
+                             "neglected, as in the paper).")
+    d31: float = Field(description="Piezoelectric strain coefficient d31 [m/V], nonzero.")
+    h31: float = Field(description="Piezoelectric constant h31 [N/C], nonzero.")
+    max_field: float = Field(gt=0, description="Largest allowed electric field E_max [V/m].")
+
+    @field_validator("d31", "h31")
+    @classmethod
+    def _nonzero(cls, v: float) -> float:
+        if v == 0:
+            raise ValueError("expected a nonzero number")
+        return v
+
+    def to_layer(self) -> PiezoLayer:
+        """The :class:`~panelflutter.piezo.PiezoLayer`."""
+        return PiezoLayer(self.thickness, self.youngs_modulus, self.poisson_ratio, self.density,
+                          self.d31, self.h31, self.max_field)
+
+
 def _listify(v: Any) -> Any:
     return [v] if isinstance(v, Mapping) else v
 
@@ -294,6 +338,8 @@ class Case(_Section):
     sweep: SweepSpec | None = None
     control: Annotated[list[ControlSpec], BeforeValidator(_listify)] | None = Field(
         None, description="One table, or an array of tables, of controllers.")
+    piezo: PiezoSpec | None = Field(None, description="Piezo layers, for the voltages of "
+                                    "[[control]].")
     predict: PredictSpec | None = None
     simulate: SimulateSpec | None = None
 
@@ -315,6 +361,15 @@ class Case(_Section):
                 self.layout(i)
             except ValueError as exc:
                 raise ValueError(f"control[{i}].{exc}") from None
+        for name in ("predict", "simulate"):
+            sec = getattr(self, name)
+            if sec is not None and sec.controller is not None:
+                if sec.controller >= len(self.control or ()):
+                    raise ValueError(
+                        f"{name}.controller = {sec.controller}: expected the index of a "
+                        f"[[control]] entry (the case has {len(self.control or ())})")
+        if self.piezo is not None and not self.panel.physical:
+            raise ValueError("piezo: the voltages need a physical panel (its thickness)")
         return self
 
     def layout(self, i: int = 0) -> ActuatorLayout:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from panelflutter.aero import damping_parameter, dynamic_pressure
-from panelflutter.assembly import assemble
+from panelflutter.assembly import PanelSystem, assemble
 from panelflutter.config import (
     BoundarySpec,
     Case,
@@ -23,14 +23,15 @@ from panelflutter.config import (
     SimulateSpec,
     SweepSpec,
 )
-from panelflutter.control import closed_loop_boundary, design_lqr
-from panelflutter.eigen import Pencil, pencil, sweep
+from panelflutter.control import LQRDesign, closed_loop_boundary, design_lqr, mode_voltages
+from panelflutter.eigen import Pencil, pencil, solve, sweep
 from panelflutter.flutter import (
     FlutterBoundary,
     NoInstabilityError,
     damped_flutter_boundary,
     flutter_boundary,
 )
+from panelflutter.piezo import moment_per_volt
 
 
 def run_case(case: Case) -> dict[str, dict[str, Any]]:
@@ -43,11 +44,13 @@ def run_case(case: Case) -> dict[str, dict[str, Any]]:
 
 
 def _boundary(case: Case, spec: BoundarySpec) -> dict[str, Any]:
+    from panelflutter.cli.options import make_pencil
+
     panel = case.panel
-    p = pencil(assemble(panel.elements, panel.bc), inplane=panel.inplane)
+    p = make_pencil(panel.elements, panel.bc, panel.inplane, spec.reduced_modes)
     common = {"elements": panel.elements, "bc": panel.bc, "inplane": panel.inplane}
     try:
-        b = flutter_boundary(p, lambda_max=spec.lambda_max)
+        b = flutter_boundary(p, lambda_max=spec.lambda_max, method=spec.method)
     except NoInstabilityError as exc:
         return {"kind": "none", "lambda_cr": None, "message": str(exc),
                 "lambda_max": spec.lambda_max, **common}
@@ -60,6 +63,7 @@ def _boundary(case: Case, spec: BoundarySpec) -> dict[str, Any]:
         **common,
         "solves": b.solves,
         "method": b.method,
+        "modes": p.n_dofs if p.basis is not None else None,
     }
     if spec.damping is not None:
         out |= {"damping": spec.damping,
@@ -115,17 +119,17 @@ def _control(case: Case, specs: list[ControlSpec]) -> dict[str, Any]:
     rows = []
     for i, spec in enumerate(specs):
         layout = case.layout(i)
-        try:
-            design = design_lqr(system, layout, spec.design_pressure, spec.q, spec.r,
-                                weight_units=spec.weight_units)
-        except ValueError as exc:
-            raise ValueError(f"control[{i}]: {exc}") from None
+        _, design = _design(case, i)
         p = pencil(system, inplane=panel.inplane, stiffness_change=design.stiffness_change)
         b = _boundary_or_none(p, spec.lambda_max, spec.step)
-        full = None
+        full = lower = None
         if spec.full:
-            full = closed_loop_boundary(system, design, lambda_max=spec.lambda_max,
-                                        step=2 * spec.step).lambda_cr
+            cl = closed_loop_boundary(system, design, lambda_max=spec.lambda_max,
+                                      step=2 * spec.step)
+            full, lower = cl.lambda_cr, cl.lambda_lower
+        extra: dict[str, Any] = {}
+        if case.piezo is not None:
+            extra = _voltages(case, system, design, p, b)
         rows.append({
             "layout": spec.layout,
             "elements": list(layout.elements),
@@ -139,14 +143,36 @@ def _control(case: Case, specs: list[ControlSpec]) -> dict[str, Any]:
             "lambda_orientation": None if b is None else b.lambda_orientation,
             "mode_pair": None if b is None else list(b.mode_pair),
             "lambda_cr_full": full,
+            "lambda_lower_full": lower,
             "excluded_modes": list(design.excluded_modes),
             "riccati_residual": design.residual,
+            **extra,
         })
     return {
         "lambda_cr_uncontrolled": None if unc is None else unc.lambda_cr,
         "controllers": rows,
         "elements": panel.elements,
         "bc": panel.bc,
+    }
+
+
+def _voltages(case: Case, system: PanelSystem, design: LQRDesign, p: Pencil,
+              b: FlutterBoundary | None) -> dict[str, Any]:
+    """Voltages for the controlled flutter mode at unit peak deflection, as the control command.
+    """
+    layer = case.piezo.to_layer()  # type: ignore[union-attr]
+    thickness = case.panel.to_panel().thickness
+    lam, mode = (b.lambda_cr, b.mode_pair[0]) if b is not None else (
+        max(design.design_pressure, 0.0), 1)
+    shape = solve(p, lam).vectors[:, mode - 1]
+    mv = mode_voltages(system, design, shape, layer, thickness)
+    return {
+        "voltages_per_unit_amplitude": [abs(complex(v)) for v in mv.voltages],
+        "max_amplitude_within_limits": mv.max_amplitude if math.isfinite(mv.max_amplitude)
+        else None,
+        "amplitude_unit": "m (peak deflection of the controlled flutter mode)",
+        "moment_per_volt": moment_per_volt(layer, thickness),
+        "max_voltage": layer.max_voltage,
     }
 
 
@@ -157,24 +183,45 @@ def _boundary_or_none(p: Pencil, lambda_max: float, step: float) -> FlutterBound
         return None
 
 
+def _design(case: Case, i: int) -> tuple[PanelSystem, LQRDesign]:
+    """The system of the case and the LQR of its controller ``i``."""
+    spec = (case.control or [])[i]
+    system = case.panel.system()
+    try:
+        design = design_lqr(system, case.layout(i), spec.design_pressure, spec.q, spec.r,
+                            weight_units=spec.weight_units)
+    except ValueError as exc:
+        raise ValueError(f"control[{i}]: {exc}") from None
+    return system, design
+
+
 def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
-    """As ``panelflutter predict --json``."""
+    """As ``panelflutter predict --json`` (with ``controller``: its --layout, --ac, --q)."""
     from panelflutter.predict import data_lambdas, measure, predict, sample
 
     panel = case.panel
-    system = assemble(panel.elements, panel.bc)
-    p = pencil(system, inplane=panel.inplane)
-    true = flutter_boundary(p, orientation=False)
+    controlled = spec.controller is not None
+    if spec.controller is not None:
+        system, design = _design(case, spec.controller)
+        p = pencil(system, inplane=panel.inplane, stiffness_change=design.stiffness_change)
+        c = (case.control or [])[spec.controller]
+        control = {"layout": c.layout, "ac": c.design_pressure, "q": c.q}
+    else:
+        system = assemble(panel.elements, panel.bc)
+        p = pencil(system, inplane=panel.inplane)
+        control = None
+    law = spec.law or ("auto" if controlled else "even")
+    true = flutter_boundary(p, orientation=False, lambda_max=5000.0)
     lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, spec.start)
     if spec.sensors is None and spec.noise == 0 and spec.frequency_noise is None:
-        data = sample(p, lam)
+        data = sample(p, lam, modes=true.mode_pair)
         where: str = "model"
     else:
         where = str(spec.sensors or "5")
-        data = measure(p, system, lam, sensors=where, noise=spec.noise,
+        data = measure(p, system, lam, sensors=where, noise=spec.noise, modes=true.mode_pair,
                        frequency_noise=spec.frequency_noise,
                        rng=np.random.default_rng(spec.seed))
-    pred = predict(data, spec.method, law=spec.law, level=spec.level)
+    pred = predict(data, spec.method, law=law, level=spec.level)  # type: ignore[arg-type]
     return {
         "lambda_cr_predicted": pred.lambda_cr,
         "interval": list(pred.interval),
@@ -190,26 +237,42 @@ def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
         "sensors": where,
         "noise": spec.noise,
         "seed": spec.seed,
+        "mode_pair": list(true.mode_pair),
+        "controlled": control,
         "elements": panel.elements,
         "bc": panel.bc,
     }
 
 
 def _simulate(case: Case, spec: SimulateSpec) -> dict[str, Any]:
-    """As ``panelflutter simulate --json``."""
-    from panelflutter.simulate import eigen_growth_rate, simulate
+    """As ``panelflutter simulate --json`` (with ``controller``: its --layout, --ac, --q)."""
+    from panelflutter.simulate import Feedback, eigen_growth_rate, simulate
 
     panel = case.panel
-    system = assemble(panel.elements, panel.bc)
-    resp = simulate(system, lam=spec.lambda_, ramp=spec.ramp, duration=spec.duration,
-                    steps=spec.steps, damping=spec.damping)
+    fb = None
+    unit = "tau"
+    duration = spec.duration
+    if spec.controller is not None:
+        system, design = _design(case, spec.controller)
+        fb = Feedback(design.input_matrix, design.gain)
+        if spec.stiffness_only:
+            fb = fb.stiffness_only()
+        duration = duration / float(np.sqrt(system.frequency_scale))
+        unit = "s"
+    else:
+        system = assemble(panel.elements, panel.bc)
+    resp = simulate(system, lam=spec.lambda_, ramp=spec.ramp, duration=duration,
+                    steps=spec.steps, damping=spec.damping, feedback=fb)
     lam_end = float(resp.lambdas[-1])
+    x_pos = spec.x * system.length
     return {
         "growth_rate_measured": resp.growth_rate() if spec.lambda_ is not None else None,
-        "growth_rate_eigenvalues": eigen_growth_rate(system, lam_end, damping=spec.damping),
+        "growth_rate_eigenvalues": eigen_growth_rate(system, lam_end, damping=spec.damping,
+                                                     feedback=fb),
         "lambda_end": lam_end,
-        "peak_deflection": float(np.max(np.abs(resp.deflection(spec.x)))),
-        "time_unit": "tau",
+        "peak_deflection": float(np.max(np.abs(resp.deflection(x_pos)))),
+        "time_unit": unit,
+        "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
         "damping": spec.damping,
         "elements": panel.elements,
         "bc": panel.bc,
