@@ -20,7 +20,7 @@ from panelflutter.piezo import moment_per_volt
 @elements_option()
 @click.option("--layout", required=True,
               help="Actuated elements: all, interior, ends, or a list such as 1,4.")
-@click.option("--ac", "a_c", type=FiniteFloat(), required=True,
+@click.option("--ac", "a_c", type=FiniteFloat(0.0), required=True,
               help="Design pressure A_c of the LQR (lambda of the design model).")
 @click.option("--q", "q", type=FiniteFloat(0.0, strict=True), required=True,
               help="State weight, Q = q I (paper's inch-lbf units).")

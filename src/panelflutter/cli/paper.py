@@ -21,9 +21,11 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     """Reproduce Tables 1-7 and Figs. 3-11 of Sebastijanovic, Ma & Yang (AIAA)."""
     from tqdm import tqdm
 
+    from panelflutter.cli.run import prepare_out_dir
     from panelflutter.paper import DEFAULT_CALIBRATION, JOINT_CALIBRATION
     from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
 
+    prepare_out_dir(out_dir)  # an unwritable folder fails now, not after a minute of work
     calibration = DEFAULT_CALIBRATION if actuator_model == "patch" else JOINT_CALIBRATION
     bar = tqdm(total=progress_steps() + 1, desc="panelflutter paper", unit="step",
                disable=not sys.stderr.isatty(), leave=False)

@@ -40,7 +40,8 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
 @click.option("--layout", default=None,
               help="Control: actuated elements of the paper's panel (all, interior, ends, or "
               "a list such as 1,4).")
-@click.option("--ac", type=FiniteFloat(), default=None, help="Control: design pressure A_c.")
+@click.option("--ac", type=FiniteFloat(0.0), default=None,
+              help="Control: design pressure A_c (>= 0).")
 @click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
               help="Control: state weight q (paper's units).")
 @click.option("--level", type=FiniteFloat(0.0, strict=True), default=0.9, show_default=True,

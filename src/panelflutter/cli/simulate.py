@@ -36,7 +36,8 @@ from panelflutter.simulate import Feedback, eigen_growth_rate, simulate
 @click.option("--png", default=None, help="Write the response plot to this PNG file.")
 @click.option("--layout", default=None,
               help="Control: actuated elements of the paper's panel (all, interior, ends, 1,4).")
-@click.option("--ac", type=FiniteFloat(), default=None, help="Control: design pressure A_c.")
+@click.option("--ac", type=FiniteFloat(0.0), default=None,
+              help="Control: design pressure A_c (>= 0).")
 @click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
               help="Control: state weight q (paper's units).")
 @click.option("--stiffness-only", is_flag=True, help="Control: feed back only G1 (Delta K).")
