@@ -56,7 +56,10 @@ def test_paper_writes_every_file(capsys, tmp_path):
     names = {p.name for p in out_dir.iterdir()}
     figs = {f"fig{k}.png" for k in ("3a", "3b", 4, 5, 6, 7, 8, 9, 10, 11)}
     shapes = {f"table{k}-mode-shapes.png" for k in (2, 4, 6)}
-    assert names == {"tables.json", "tables.md", "report.html"} | figs | shapes
+    assert names == {"tables.json", "tables.json.provenance.json", "tables.md",
+                     "report.html"} | figs | shapes
+    side = json.loads((out_dir / "tables.json.provenance.json").read_text())
+    assert side["command"] == "paper" and side["input"]["actuator_model"] == "patch"
     for name in figs | shapes:
         assert (out_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     tables = json.loads((out_dir / "tables.json").read_text())

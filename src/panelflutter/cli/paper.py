@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import click
 
@@ -23,6 +24,7 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
 
     from panelflutter.cli.run import prepare_out_dir
     from panelflutter.paper import DEFAULT_CALIBRATION, JOINT_CALIBRATION
+    from panelflutter.provenance import write_sidecar
     from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
 
     prepare_out_dir(out_dir)  # an unwritable folder fails now, not after a minute of work
@@ -37,6 +39,8 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     with bar:
         rep = reproduce(calibration, step)
         files = write_reproduction(rep, out_dir)
+        write_sidecar(Path(out_dir) / "tables.json", "paper", {
+            "actuator_model": actuator_model, "calibration": calibration.as_dict()})
         bar.update()
     q = rep.quality
     if as_json:
