@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import click
 
@@ -22,9 +23,12 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     """Reproduce Tables 1-7 and Figs. 3-11 of Sebastijanovic, Ma & Yang (AIAA)."""
     from tqdm import tqdm
 
+    from panelflutter.cli.run import prepare_out_dir
     from panelflutter.paper import DEFAULT_CALIBRATION, PATCH_CALIBRATION
+    from panelflutter.provenance import write_sidecar
     from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
 
+    prepare_out_dir(out_dir)  # an unwritable folder fails now, not after a minute of work
     calibration = DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
     bar = tqdm(total=progress_steps() + 1, desc="panelflutter paper", unit="step",
                disable=not sys.stderr.isatty(), leave=False)
@@ -36,6 +40,8 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     with bar:
         rep = reproduce(calibration, step)
         files = write_reproduction(rep, out_dir)
+        write_sidecar(Path(out_dir) / "tables.json", "paper", {
+            "actuator_model": actuator_model, "calibration": calibration.as_dict()})
         bar.update()
     q = rep.quality
     if as_json:
