@@ -8,6 +8,7 @@ import pytest
 
 from panelflutter import __version__
 from panelflutter.cli import main
+from panelflutter.paper import DEFAULT_CALIBRATION, PAPER_ROWS, compute_row
 
 EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.toml"))
 
@@ -45,20 +46,28 @@ def test_paper_example_matches_the_commands(capsys):
     direct = json.loads(out)
     assert {k: res["boundary"][k] for k in direct} == direct
     assert res["boundary"]["lambda_cr"] == pytest.approx(342.347255, rel=1e-8)
-    code, out, _ = run(
-        capsys,
-        "sweep",
-        "-n",
-        "4",
-        "--lambda-max",
-        "500",
-        "--points",
-        "51",
-        "--modes",
-        "4",
-        "--json",
-    )
+    sweep_args = ["-n", "4", "--lambda-max", "500", "--points", "51", "--modes", "4", "--json"]
+    code, out, _ = run(capsys, "sweep", *sweep_args)
     assert json.loads(out) == res["sweep"]
+    # Table 1 as the paper study computes it (panelflutter.paper, the calibrated defaults)
+    ctrl = res["control"]
+    rows = [r for r in PAPER_ROWS if r.table == 1]
+    ref = {(r.design_pressure, r.q): compute_row(r) for r in rows}
+    unc = ref.pop((None, None))
+    assert ctrl["lambda_cr_uncontrolled"] == pytest.approx(unc.lambda_cr, rel=1e-12)
+    assert [(c["design_pressure"], c["q"]) for c in ctrl["controllers"]] == list(ref)
+    assert res["boundary"]["lambda_cr"] == pytest.approx(unc.lambda_cr, rel=1e-12)
+    for c in ctrl["controllers"]:
+        row = ref[(c["design_pressure"], c["q"])]
+        assert c["r"] == DEFAULT_CALIBRATION.r
+        assert c["actuator_model"] == DEFAULT_CALIBRATION.actuator_model
+        # The inputs differ from paper.py's in the last bit (pint's psi vs its own factor), and
+        # the patch designs at A_c = 0 (one uncontrollable mode excluded, Riccati residual ~1e-8)
+        # amplify that to ~1e-7; the others agree to ~1e-10.
+        assert c["lambda_cr"] == pytest.approx(row.lambda_cr, rel=1e-6)
+        assert c["lambda_orientation"] == pytest.approx(row.lambda_orientation, rel=1e-6)
+        assert c["lambda_cr_full"] == pytest.approx(row.lambda_cr_full, rel=1e-6)
+        assert c["mode_pair"] == list(row.mode_pair) and c["kind"] == row.kind
 
 
 def test_physical_results(capsys, tmp_path):
@@ -86,6 +95,7 @@ lambda = 100
         b["omega_cr"] * (d / (2700 * 0.002 * 0.5**4)) ** 0.5 / (2 * 3.141592653589793), rel=1e-12
     )
     assert b["lambda"] == 100 and b["stable"] is True
+    assert "damping_parameter" not in b  # needs the flow speed
     assert b["margin"] == pytest.approx(b["lambda_cr"] / 100)
 
 
@@ -101,7 +111,8 @@ def test_result_file_is_reproducible_and_has_provenance(capsys, tmp_path):
     data = json.loads(a)
     prov = data["provenance"]
     assert prov["version"] == __version__ and prov["command"] == "run"
-    assert prov["input"]["panel"]["length"] == 0.3048  # the full input, in SI
+    # the full input, in SI
+    assert prov["input"]["panel"]["length"] == pytest.approx(4.27 * 0.0254, rel=1e-15)
     assert "created" not in json.dumps(data)  # no timestamps inside the numerical content
     side = json.loads((outs[0] / "results.json.provenance.json").read_text())
     assert side["sha256"] == hashlib.sha256(a).hexdigest()
@@ -160,3 +171,52 @@ def test_output_folder_that_cannot_be_written(capsys, tmp_path):
     code, out, err = run(capsys, "run", paper, "--out", blocker / "sub")
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "--out" in err and "cannot create the folder" in err
+
+
+def test_lead_time_example_matches_predict_and_simulate(capsys):
+    path = Path(__file__).parent.parent / "examples" / "lead-time.toml"
+    code, out, err = run(capsys, "run", path, "--json")
+    assert code == 0, err
+    res = json.loads(out)["results"]
+    args = ["-n", "8", "--upto", "0.8", "--noise", "0.01", "--sensors", "5", "--seed", "3"]
+    code, out, _ = run(capsys, "predict", *args, "--json")
+    assert code == 0 and json.loads(out) == res["predict"]
+    args = ["-n", "8", "--lambda", "360", "--duration", "5", "--steps", "500"]
+    code, out, _ = run(capsys, "simulate", *args, "--json")
+    assert code == 0 and json.loads(out) == res["simulate"]
+
+
+def test_uncontrollable_design_names_the_modes(capsys, tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text("""
+[panel]
+elements = 4
+[[control]]
+layout = "all"
+actuator_model = "patch"
+design_pressure = 0
+q = 1
+r = 1
+weight_units = "system"
+""")
+    code, out, err = run(capsys, "run", case, "--json")
+    assert code == 0, err  # the unreachable patch mode is excluded from the design, and listed
+    c = json.loads(out)["results"]["control"]["controllers"][0]
+    assert c["excluded_modes"] == [8] and c["lambda_cr"] > 0
+
+
+def test_operating_point_example_reports_the_damping_of_eq5(capsys):
+    from panelflutter.aero import damping_parameter
+    from panelflutter.config import load_case
+
+    path = Path(__file__).parent.parent / "examples" / "operating-point.toml"
+    code, out, _ = run(capsys, "run", path, "--json")
+    b = json.loads(out)["results"]["boundary"]
+    case = load_case(path)
+    panel = case.panel.to_panel()
+    assert b["damping_parameter"] == pytest.approx(damping_parameter(case.to_flow(), panel))
+    # g_a = 2 q (M^2 - 2) a^2 / (beta (M^2 - 1) U sqrt(D rho h)), Eq. (5), by hand
+    d = 70e9 * 0.002**3 / (12 * (1 - 0.33**2))
+    by_hand = 2 * 20e3 * 2 * 0.25 / (3**0.5 * 3 * 600 * (d * 2700 * 0.002) ** 0.5)
+    assert b["damping_parameter"] == pytest.approx(by_hand, rel=1e-12)
+    assert b["stable"] is True and b["margin"] > 1

@@ -43,6 +43,7 @@ import scipy.linalg as sla
 
 from panelflutter.assembly import PanelSystem
 from panelflutter.flutter import COMPLEX_RTOL
+from panelflutter.piezo import PiezoLayer, max_amplitude, voltages
 
 ACTUATOR_MODELS = ("joint", "patch")
 LAYOUTS = ("all", "interior", "ends")
@@ -258,12 +259,42 @@ def lqr(
     try:
         p = sla.solve_continuous_are(f, b, qm, rm)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ValueError(f"the Riccati equation has no stabilising solution ({exc})") from None
+        # the ordered Schur form can fail for widely spread, lightly controlled modes; the
+        # stable invariant subspace from the eigenvectors of the Hamiltonian often still works
+        p = _hamiltonian_are(f, b, q, r)
+        if p is None or _care_residual(f, b, p, q, r) > CARE_FALLBACK_RTOL:
+            raise ValueError(
+                f"the Riccati equation has no stabilising solution ({exc})") from None
     p = 0.5 * (p + p.T)
     g = -(b.T @ p) / r
+    return p, g, _care_residual(f, b, p, q, r)
+
+
+#: A Riccati solution from the Hamiltonian eigenvectors is accepted below this residual.
+CARE_FALLBACK_RTOL = 1e-8
+
+
+def _care_residual(f: np.ndarray, b: np.ndarray, p: np.ndarray, q: float, r: float) -> float:
+    qm = q * np.eye(f.shape[0])
     terms = (f.T @ p, p @ f, -(p @ b) @ (b.T @ p) / r, qm)
-    scale = sum(np.linalg.norm(x) for x in terms)
-    return p, g, float(np.linalg.norm(sum(terms)) / scale)
+    total = terms[0] + terms[1] + terms[2] + terms[3]
+    return float(np.linalg.norm(total) / sum(np.linalg.norm(x) for x in terms))
+
+
+def _hamiltonian_are(f: np.ndarray, b: np.ndarray, q: float, r: float) -> np.ndarray | None:
+    """P = X2 X1^-1 from the stable eigenvectors [X1; X2] of the Hamiltonian matrix."""
+    n = f.shape[0]
+    h = np.block([[f, -(b @ b.T) / r], [-q * np.eye(n), -f.T]])
+    w, v = np.linalg.eig(h)
+    stable = np.flatnonzero(w.real < 0)
+    if stable.size != n:
+        return None
+    x1, x2 = v[:n, stable], v[n:, stable]
+    try:
+        p = np.linalg.solve(x1.T, x2.T).T
+    except np.linalg.LinAlgError:
+        return None
+    return np.real(p)
 
 
 def design_model(
@@ -314,6 +345,38 @@ def uncontrollable_modes(
         if measure < rtol:
             out.append(UncontrollableMode(rank + 1, complex(omega2[j]), zl[:, j], vr[:, j]))
     return out
+
+
+def controllability(
+    system: PanelSystem, bu: np.ndarray, design_pressure: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """PBH measure |z^H Bu| / (|z| |Bu|) of every structural mode of the design model.
+
+    Returns ``(omega2, measure)``, both in ascending Re Omega^2 (mode k + 1 at index k); a
+    measure near 0 means the actuators barely reach the mode (see :func:`uncontrollable_modes`).
+    """
+    k = system.aeroelastic_stiffness(design_pressure)
+    mu, zl = sla.eig(k, system.mass, left=True, right=False)
+    omega2 = mu / system.frequency_scale
+    order = np.lexsort((omega2.imag, omega2.real))
+    to_nd = np.where(system.free_dofs % 2 == 0, system.length, 1.0)
+    z = zl[:, order] * to_nd[:, None]
+    measure = np.linalg.norm(z.conj().T @ bu, axis=1) / (
+        np.linalg.norm(z, axis=0) * np.linalg.norm(bu))
+    return omega2[order], measure
+
+
+def _weakest_modes(system: PanelSystem, bu: np.ndarray, design_pressure: float,
+                   count: int = 3) -> str:
+    """One line naming the least controllable modes and what to do about them."""
+    omega2, measure = controllability(system, bu, design_pressure)
+    idx = np.argsort(measure)[:count]
+    names = ", ".join(f"{i + 1} (Omega^2 = {omega2[i].real:.6g}"
+                      + (f"{omega2[i].imag:+.3g}j" if abs(omega2[i].imag) > 0 else "")
+                      + f", controllability {measure[i]:.2g})" for i in idx)
+    return (f"least controllable modes: {names}; remedy: actuate the elements where these "
+            "modes bend, use the joint actuator model, design at another A_c, or raise r "
+            "(or lower q) to condition the Riccati equation")
 
 
 @dataclass(frozen=True, eq=False)
@@ -427,12 +490,26 @@ def design_lqr(
         )
     if lost:
         basis, projector = _controllable_subspace(lost, scale, system.mass)
-        p_r, g_r, residual = lqr(basis.T @ f_d @ basis, basis.T @ b_d, q, r)
+        try:
+            p_r, g_r, residual = lqr(basis.T @ f_d @ basis, basis.T @ b_d, q, r)
+        except ValueError as exc:
+            raise ValueError(
+                f"{exc} on the controllable subspace at A_c = {design_pressure:g}, q = {q:g}, "
+                f"r = {r:g} for layout = {layout.elements} ({layout.model}); "
+                f"{_weakest_modes(system, bu, design_pressure)}"
+            ) from None
         p_d = basis @ p_r @ basis.T
         g_d = g_r @ basis.T @ projector
         closed_r = np.linalg.eigvals(basis.T @ (f_d + b_d @ g_d) @ basis)
     else:
-        p_d, g_d, residual = lqr(f_d, b_d, q, r)
+        try:
+            p_d, g_d, residual = lqr(f_d, b_d, q, r)
+        except ValueError as exc:
+            raise ValueError(
+                f"{exc} at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} for layout = "
+                f"{layout.elements} ({layout.model}); "
+                f"{_weakest_modes(system, bu, design_pressure)}"
+            ) from None
         closed_r = None
     g = g_d * scale[None, :] / c
     n = system.n_dofs
@@ -444,7 +521,7 @@ def design_lqr(
         raise ValueError(
             f"the LQR at A_c = {design_pressure:g}, q = {q:g}, r = {r:g} does not stabilise the "
             f"design model (max Re(s) = {np.max(closed.real):.3g}); the Riccati solve is "
-            "ill-conditioned for these weights"
+            f"ill-conditioned for these weights; {_weakest_modes(system, bu, design_pressure)}"
         )
     return LQRDesign(
         gain=g, stiffness_gain=g1, velocity_gain=g2, riccati=p_d, input_matrix=bu,
@@ -558,3 +635,58 @@ def joint_loads(design: LQRDesign, displacement: np.ndarray) -> np.ndarray:
     if q.shape != (n,):
         raise ValueError(f"displacement: expected shape ({n},), got {q.shape}")
     return design.stiffness_change @ q
+
+
+def nondimensional_stiffness_change(
+    system: PanelSystem, stiffness_change: np.ndarray
+) -> np.ndarray:
+    """Delta K of a dimensional system expressed for the nondimensional one (``assemble(n)``).
+
+    With T = diag(a for w DOFs, 1 for theta DOFs) the DOFs are Q = T Q_nd and every stiffness
+    transforms as K_nd = (a / D) T K T (the element stiffness D / l^3 [12, 6 l; ...] becomes
+    [12, 6 l_nd; ...] / l_nd^3), so the pencils have the same Omega^2 and lambda_cr.
+    """
+    t = np.where(system.free_dofs % 2 == 0, system.length, 1.0)
+    return system.length / system.bending_rigidity * (t[:, None] * stiffness_change * t[None, :])
+
+
+@dataclass(frozen=True, eq=False)
+class ModeVoltages:
+    """Actuator demand for a mode shape of unit amplitude (Eqs. (4), (11), (15)).
+
+    Attributes
+    ----------
+    shape : the mode (system DOFs, SI), scaled so that max |w| over the joints is 1 m.
+    moments : control moments per unit width u = G1 Q [N m / m], one per input (complex
+        amplitudes of harmonic motion).
+    voltages : the piezo voltages of the inputs [V per m of amplitude].
+    max_amplitude : largest amplitude [m] with every |V| <= E_max t_p.
+    """
+
+    shape: np.ndarray
+    moments: np.ndarray
+    voltages: np.ndarray
+    max_amplitude: float
+
+
+def mode_voltages(
+    system: PanelSystem, design: LQRDesign, mode_shape: np.ndarray, layer: PiezoLayer,
+    panel_thickness: float,
+) -> ModeVoltages:
+    """Moments and voltages that the stiffness feedback needs for a given mode shape.
+
+    The shape (e.g. the flutter mode of the controlled panel) is scaled to a peak deflection of
+    1 m, u = G1 Q gives the moments (Eq. (11); the paper's Eq. (15) is the same as loads, Delta K
+    Q = -Bu u) and V = u / (m / V) the voltages (Eq. (4) without the piezo stiffness term, see
+    :mod:`panelflutter.piezo`).  With ``joint`` actuators each joint moment is idealised as the
+    output of its own layer pair.
+    """
+    phi = np.asarray(mode_shape)
+    w = np.abs(phi[system.free_dofs % 2 == 0])
+    peak = float(w.max()) if w.size else 0.0
+    if peak == 0:
+        raise ValueError("mode_shape: expected a shape with a nonzero deflection")
+    phi = phi / peak
+    u = control_moments(design, phi)
+    v = voltages(u, layer, panel_thickness)
+    return ModeVoltages(phi, u, v, max_amplitude(v, layer))

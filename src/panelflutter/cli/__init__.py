@@ -11,7 +11,9 @@ import sys
 import click
 
 from panelflutter import __version__
+from panelflutter.cli.control import control_command
 from panelflutter.cli.core import boundary, sweep_command
+from panelflutter.cli.paper import paper_command
 from panelflutter.cli.predict import predict_command
 from panelflutter.cli.run import run
 from panelflutter.cli.simulate import simulate_command
@@ -26,6 +28,8 @@ def cli() -> None:
 
 cli.add_command(boundary)
 cli.add_command(sweep_command)
+cli.add_command(control_command)
+cli.add_command(paper_command)
 cli.add_command(run)
 cli.add_command(predict_command)
 cli.add_command(simulate_command)
