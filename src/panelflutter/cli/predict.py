@@ -22,7 +22,7 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
 @bc_option
 @click.option("--upto", type=FiniteFloat(0.0, strict=True), required=True,
               help="Largest lambda of the data, as a fraction of the true boundary (0 < f < 1).")
-@click.option("--points", type=click.IntRange(min=6), default=20, show_default=True,
+@click.option("--points", type=click.IntRange(min=5), default=12, show_default=True,
               help="Number of sub-critical lambda values.")
 @click.option("--start", type=FiniteFloat(0.0), default=0.0, show_default=True,
               help="First lambda as a fraction of the largest (0: top / points).")
@@ -91,10 +91,11 @@ def predict_command(
             "sensors": where,
             "noise": noise,
             "seed": seed,
-            "mode_pair": list(true.mode_pair),
-            "controlled": {"layout": layout, "ac": ac, "q": q_weight} if controlled else None,
             "elements": elements,
             "bc": bc,
+            # keys of the uncontrolled output are those of ``panelflutter run`` ([predict])
+            **({"mode_pair": list(true.mode_pair),
+                "controlled": {"layout": layout, "ac": ac, "q": q_weight}} if controlled else {}),
         })
     else:
         click.echo(

@@ -89,10 +89,11 @@ def simulate_command(
             "lambda_end": lam_end,
             "peak_deflection": float(np.max(np.abs(resp.deflection(x_pos)))),
             "time_unit": unit,
-            "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
             "damping": damping,
             "elements": elements,
             "bc": bc,
+            # keys of the uncontrolled output are those of ``panelflutter run`` ([simulate])
+            **({"peak_input": float(np.max(np.abs(resp.inputs)))} if fb is not None else {}),
         })
     else:
         rate = "n/a (ramp)" if measured is None else f"{measured:.6g}"
