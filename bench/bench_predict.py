@@ -2,9 +2,10 @@
 
     python bench/bench_predict.py [--seeds 50] [--png bench-predict]
 
-Table 1: noise-free model data (8 points from top / 8 to top), error vs --upto for N = 4 ... 40
-elements (simply supported, law "even") and for the controlled rows of the paper's Table 1
-(stiffness change of control.design_lqr on the calibrated paper panel, law "auto").
+Table 1: noise-free model data, error vs --upto: N = 4 ... 40 elements (simply supported, law
+"even", 8 points from top / 8 to top) and the controlled rows of the paper's Tables 1, 3, 5
+(stiffness change of control.design_lqr on the calibrated paper panel, law "auto", 12 points
+from top / 2 to top).
 Table 2: 5 sensors, 20 points up to 80 % of the boundary, median |error| and the coverage of the
 90 % interval over the seeds, vs mode-shape noise (frequency noise = noise / 10).
 Table 3: the supervisor demo (supervisor.paper_demo), exact and noisy modal data.
@@ -26,10 +27,10 @@ UPTO = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95)
 NOISE = (0.0, 0.005, 0.01, 0.02, 0.05)
 
 
-def error(p, lam_cr, upto, method, law="even", modes=(1, 2)):
+def error(p, lam_cr, upto, method, law="even", modes=(1, 2), points=8, start=0.0):
     try:
-        pred = predict(sample(p, data_lambdas(upto * lam_cr, 8, 0.0), modes=modes), method,
-                       law=law)
+        pred = predict(sample(p, data_lambdas(upto * lam_cr, points, start), modes=modes),
+                       method, law=law)
     except ValueError:
         return np.nan
     return pred.lambda_cr / lam_cr - 1
@@ -49,9 +50,9 @@ def main() -> None:
     cal = paper.DEFAULT_CALIBRATION
     sp = paper.paper_system(cal, 4)
     for row in paper.PAPER_ROWS:
-        if row.table == 1 and row.layout != "uncontrolled":
+        if row.table in (1, 3, 5) and row.layout != "uncontrolled":
             dk = paper.design_for(row, cal, sp).stiffness_change
-            cases.append((f"T1 A_c={row.design_pressure:g} q={row.q:g}",
+            cases.append((f"T{row.table} A_c={row.design_pressure:g} q={row.q:g}",
                           pencil(sp, stiffness_change=dk), "auto"))
     print("Table 1: noise-free, relative error of lambda_cr [%] vs data up to a fraction of it")
     head = f"{'case':28s} {'method':12s} " + " ".join(f"{u:>8.2f}" for u in UPTO)
@@ -60,8 +61,11 @@ def main() -> None:
     for name, p, law in cases:
         b = flutter_boundary(p, orientation=False)
         lam_cr, mp = b.lambda_cr, b.mode_pair
-        rows = {f"angle/{law}": [error(p, lam_cr, u, "angle", law, mp) for u in UPTO],
-                "discriminant": [error(p, lam_cr, u, "discriminant", modes=mp) for u in UPTO]}
+        # controlled: 12 points on the upper half (the modes need not be orthogonal at 0)
+        kw = {"points": 12, "start": 0.5} if law == "auto" else {}
+        rows = {f"angle/{law}": [error(p, lam_cr, u, "angle", law, mp, **kw) for u in UPTO],
+                "discriminant": [error(p, lam_cr, u, "discriminant", modes=mp, **kw)
+                                 for u in UPTO]}
         name = f"{name} {mp[0]}-{mp[1]}"
         for method, errs in rows.items():
             print(f"{name:28s} {method:12s} " + " ".join(f"{100 * e:+8.3f}" for e in errs))

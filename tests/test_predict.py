@@ -172,3 +172,24 @@ def test_validation(call, needle):
 def test_sensor_spec_validation(spec):
     with pytest.raises(ValueError, match="sensors"):
         sensor_positions(assemble(4), spec)
+
+
+def test_paper_table1_controlled_rows():
+    # the controlled rows of the paper's Table 1 (control.design_lqr on the calibrated panel),
+    # data up to 70 %, law "auto" on the upper half: the target is 1 %; measured, 6 of
+    # the 7 rows meet it and the seventh (A_c = 0, q = 0.01) is at -1.2 % (README, "Lead time")
+    from panelflutter import paper
+
+    cal = paper.DEFAULT_CALIBRATION
+    system = paper.paper_system(cal, 4)
+    errors = []
+    for row in paper.PAPER_ROWS:
+        if row.table != 1 or row.layout == "uncontrolled":
+            continue
+        p = pencil(system, stiffness_change=paper.design_for(row, cal, system).stiffness_change)
+        b = flutter_boundary(p, lambda_max=1500.0, step=20.0, orientation=False)
+        data = sample(p, data_lambdas(0.7 * b.lambda_cr, 12, start=0.5), modes=b.mode_pair)
+        errors.append(abs(predict_angle(data, law="auto").lambda_cr / b.lambda_cr - 1))
+    assert len(errors) == 7
+    assert max(errors) < 0.015
+    assert sum(e < 0.01 for e in errors) >= 6

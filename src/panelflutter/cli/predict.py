@@ -24,8 +24,9 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
               help="Largest lambda of the data, as a fraction of the true boundary (0 < f < 1).")
 @click.option("--points", type=click.IntRange(min=5), default=12, show_default=True,
               help="Number of sub-critical lambda values.")
-@click.option("--start", type=FiniteFloat(0.0), default=0.0, show_default=True,
-              help="First lambda as a fraction of the largest (0: top / points).")
+@click.option("--start", type=FiniteFloat(0.0), default=None,
+              help="First lambda as a fraction of the largest (0: top / points) "
+              "[default: 0, 0.5 with control].")
 @click.option("--noise", type=FiniteFloat(0.0), default=0.0, show_default=True,
               help="Relative mode-shape noise (0.01 = 1 %); > 0 implies sensors.")
 @click.option("--frequency-noise", type=FiniteFloat(0.0), default=None,
@@ -47,7 +48,7 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
               help="Confidence level of the interval.")
 @json_option
 def predict_command(
-    elements: int, bc: str, upto: float, points: int, start: float, noise: float,
+    elements: int, bc: str, upto: float, points: int, start: float | None, noise: float,
     frequency_noise: float | None, sensors: str | None, seed: int, method: str, law: str | None,
     layout: str | None, ac: float | None, q_weight: float | None, level: float, as_json: bool,
 ) -> None:
@@ -63,6 +64,8 @@ def predict_command(
         system = assemble(elements, bc)
         p = pencil(system)
     law = law or ("auto" if controlled else "even")
+    # a controlled panel's modes need not be orthogonal at lambda = 0: fit the upper half
+    start = start if start is not None else (0.5 if controlled else 0.0)
     true = flutter_boundary(p, orientation=False, lambda_max=5000.0)
     lam = data_lambdas(upto * true.lambda_cr, points, start)
     if sensors is None and noise == 0 and frequency_noise is None:
