@@ -60,8 +60,11 @@ prediction.
 **Intervals.**  The root's standard error follows from the fit's residual covariance
 s^2 (J^T J)^-1 (J the Jacobian of the residuals, s^2 the residual variance with n - p degrees of
 freedom), propagated to the root by the delta method; the interval is
-lambda_cr +- t_{n-p}((1 + level) / 2) * inflation * se.  The inflation factor is calibrated in
-``tests/test_predict.py`` (coverage of 90 % intervals over 100 seeds, 1 % noise, 5 sensors).
+lambda_cr +- t_{n-p}((1 + level) / 2) * inflation * se.  The coverage is checked in
+``tests/test_predict.py``: over 100 seeds (1 % noise, 5 sensors, 20 points up to 80 %) the 90 %
+angle intervals cover the truth in 93 % of the seeds, so no inflation is needed
+(:data:`INTERVAL_INFLATION` = 1).  With exact data the residuals are only the law's misfit, and
+the intervals are then a measure of fit quality, not of the (larger) extrapolation bias.
 """
 
 from __future__ import annotations
