@@ -95,5 +95,5 @@ def test_boundary_reduced_and_methods(capsys):
     assert code == 0 and red["modes"] == 24 and red["solves"] <= 15
     code, out, _ = run(capsys, "boundary", "-n", "60", "--method", "scan", "--json")
     scan = json.loads(out)
-    assert code == 0 and scan["modes"] is None and scan["method"] == "scan"
+    assert code == 0 and "modes" not in scan and scan["method"] == "scan"
     assert red["lambda_cr"] == pytest.approx(scan["lambda_cr"], rel=1e-6)

@@ -217,7 +217,43 @@ def track(sol: EigenSolution) -> EigenSolution:
     algorithm), the loss of eigenvector overlap 1 - |phi_prev^H phi_new| plus the distance of
     the new eigenvalue from its linear extrapolation.  Past a coalescence the complex pair is
     told apart by its eigenvectors; signs (phases) are aligned with the previous step.
+
+    The overlaps of consecutive raw solutions are computed first; the loop only permutes rows
+    of them and solves the small assignments; eigenvectors are reordered and phase-aligned at
+    once (a cumulative product of phases).  Equal (to rounding) to the step-by-step
+    :func:`track_loop`.
     """
+    w, v = sol.omega2, sol.vectors
+    p = w.shape[0]
+    if p == 1:
+        return EigenSolution(w.copy(), v.copy())
+    # raw overlaps of consecutive solutions, (P-1, n, n), one small product per step (numpy's
+    # stacked complex matmul and threaded BLAS are both slower here for small n)
+    vc = np.conj(v)
+    gram = np.stack([np.einsum("ij,ik->jk", vc[k], v[k + 1]) for k in range(p - 1)])
+    overlap = np.abs(gram)
+    perm = np.empty(w.shape, dtype=np.intp)
+    perm[0] = np.arange(w.shape[1])
+    wt = np.empty_like(w)
+    wt[0] = w[0]
+    for k in range(1, p):
+        pred = wt[k - 1] if k == 1 else 2 * wt[k - 1] - wt[k - 2]
+        scale = np.abs(wt[k - 1]).max() + 1e-300
+        dist = np.abs(pred[:, None] - w[k][None, :]) / scale
+        _, col = linear_sum_assignment((1.0 - overlap[k - 1][perm[k - 1]]) + dist)
+        perm[k] = col
+        wt[k] = w[k, col]
+    vt = np.take_along_axis(v, perm[:, None, :], axis=-1)
+    # phase of tracked mode j between steps k-1 and k, accumulated from the first step
+    c = gram[np.arange(p - 1)[:, None], perm[:-1], perm[1:]]
+    mag = np.abs(c)
+    step = np.where(mag > 0, np.conj(c) / np.where(mag > 0, mag, 1.0), 1.0)
+    phase = np.concatenate([np.ones((1, w.shape[1]), dtype=complex), np.cumprod(step, axis=0)])
+    return EigenSolution(wt, vt * phase[:, None, :])
+
+
+def track_loop(sol: EigenSolution) -> EigenSolution:
+    """The step-by-step reference of :func:`track` (kept for tests and benchmarks)."""
     w = sol.omega2.copy()
     v = sol.vectors.copy()
     for k in range(1, w.shape[0]):

@@ -31,7 +31,7 @@ Two solvers locate the coalescence (``method=``):
   Brent's method finds the root (about 200 + 10 full solves).
 
 Both detect an instability only if it is still present at a scan point; the fast path's
-predictor scans 10x finer than ``step``.
+predictor scans twice as finely as ``step``.
 """
 
 from __future__ import annotations
@@ -51,6 +51,8 @@ COMPLEX_RTOL = 1e-9
 METHODS = ("fast", "scan")
 #: Size of the fast path's Galerkin predictor (lowest eigenvectors at lambda = 0).
 PREDICTOR_MODES = 16
+#: How much finer than the scan step the predictor scans (it costs only k x k solves).
+PREDICTOR_REFINEMENT = 2
 #: Relative mismatch between predictor and full spectrum that makes the fast path fall back.
 PREDICTOR_RTOL = 1e-3
 #: Multiple of eps max|Omega^2| taken as the rounding level of the fast path's target (the
@@ -135,7 +137,7 @@ def flutter_boundary(
     p : the pencil (see :func:`panelflutter.eigen.pencil`, or
         :func:`panelflutter.reduced.reduced_pencil` for large models).
     lambda_max : the search's upper limit.
-    step : the scan step (default ``lambda_max / 200``; the fast predictor scans 10x finer).
+    step : the scan step (default ``lambda_max / 200``; the fast predictor scans 2x finer).
     rtol : relative tolerance of the root.
     orientation : also locate the orientation boundary (the angle reaching zero).
     method : ``"fast"`` (predictor-corrector, falls back to the scan when in doubt) or
@@ -245,15 +247,15 @@ def _predict(
 
     None if it is stable on [0, lambda_max] or already unstable at 0.
     """
-    grid = np.linspace(0.0, lambda_max, int(np.ceil(10 * lambda_max / h)) + 1)
+    grid = np.linspace(0.0, lambda_max, int(np.ceil(PREDICTOR_REFINEMENT * lambda_max / h)) + 1)
     w = np.linalg.eigvals(a0[None] + grid[:, None, None] * aa[None]).astype(complex)
     w = np.take_along_axis(w, np.lexsort((w.imag, w.real), axis=-1), axis=-1)
-    unstable = (_state(wj) for wj in w)
-    j, (kind, i) = next(
-        ((j, st) for j, st in enumerate(unstable) if st[0] != "stable"), (0, ("stable", -1))
-    )
-    if j == 0:
+    # _state on every row at once: some Omega^2 complex, or the lowest negative
+    bad = np.any(np.abs(w.imag) > COMPLEX_RTOL * np.abs(w), axis=-1) | (w[:, 0].real < 0)
+    if not bad.any() or bad[0]:
         return None
+    j = int(np.argmax(bad))
+    kind, i = _state(w[j])
 
     def g(x: float) -> float:
         wx = np.linalg.eigvals(a0 + x * aa).astype(complex)

@@ -323,7 +323,7 @@ def calibrate(
         z0 = np.log([c0.length, c0.thickness, c0.r])
         opt = minimize(f, z0, method="Nelder-Mead",
                        options={"xatol": 1e-3, "fatol": 1e-4, "maxfev": 200})
-        if opt.fun < best[0]:
+        if best is None or opt.fun < best[0]:
             c0 = replace(c0, length=float(np.exp(opt.x[0])), thickness=float(np.exp(opt.x[1])),
                          r=float(np.exp(opt.x[2])))
     rs_best = [compute_row(r, c0, full=False) for r in CALIBRATION_ROWS]

@@ -55,8 +55,9 @@ def boundary(
         "inplane": inplane,
         "solves": b.solves,
         "method": b.method,
-        "modes": p.n_dofs if p.basis is not None else None,
     }
+    if p.basis is not None:  # the reduced model: its number of in-vacuo modes
+        out["modes"] = p.n_dofs
     if damping is not None:
         out |= {"damping": damping, "lambda_cr_damped": damped}
     if as_json:

@@ -1,0 +1,63 @@
+"""``panelflutter study STUDY.toml``: a parameter grid, in parallel, resumable."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from panelflutter.cli.options import echo_json, json_option
+
+
+@click.command("study")
+@click.argument("study_file", type=click.Path(dir_okay=False))
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Local worker processes.")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Run on an existing Dask distributed cluster (e.g. tcp://host:8786).")
+@click.option("--out", "out", type=click.Path(dir_okay=False), default=None,
+              help="Result netCDF file [default: STUDY.nc beside the study file].")
+@click.option("--progress/--no-progress", default=True, show_default=True,
+              help="Progress bar on stderr (done / total, rate).")
+@json_option
+def study_command(study_file: str, workers: int, scheduler: str | None, out: str | None,
+                  progress: bool, as_json: bool) -> None:
+    """Evaluate a grid of designs (STUDY.toml) into a netCDF dataset; rerun to resume.
+
+    Finished points are journalled (OUT.journal/) so that a killed run resumes without
+    recomputing them; the dataset is rewritten atomically every few seconds and at the end.
+    """
+    from panelflutter.studies import load_study, run_study, summary
+
+    spec = load_study(study_file)
+    target = Path(out) if out else Path(study_file).with_suffix(".nc")
+    bar: Any = None
+
+    def report(done: int, total: int) -> None:
+        nonlocal bar
+        if bar is None:
+            from tqdm import tqdm
+
+            bar = tqdm(total=total, initial=done, unit="pt", desc="study", dynamic_ncols=True)
+        else:
+            bar.update(done - bar.n)
+
+    try:
+        run = run_study(spec, target, workers=workers, scheduler=scheduler,
+                        progress=report if progress else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    import xarray as xr
+
+    with xr.open_dataset(run.path, engine="h5netcdf") as ds:
+        kinds = summary({"kind": k} for k in ds["kind"].values.ravel())
+    info = {"out": str(run.path), "points": run.total, "computed": run.computed,
+            "resumed": run.resumed, "kinds": kinds, "dims": dict(zip(spec.axes, spec.shape,
+                                                                     strict=True))}
+    if as_json:
+        echo_json(info)
+        return
+    click.echo(f"{run.total} points ({run.computed} computed, {run.resumed} resumed) -> "
+               f"{run.path}: " + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items())))

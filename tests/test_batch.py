@@ -1,0 +1,41 @@
+"""Batched sweeps equal the per-point path."""
+
+import numpy as np
+
+from panelflutter.assembly import assemble
+from panelflutter.eigen import angle_between, pencil, solve, solve_batch, sweep, track, track_loop
+
+
+def test_batched_solve_equals_per_point_solves():
+    p = pencil(assemble(8, "cs"), inplane=2.0)
+    lam = np.linspace(0.0, 900.0, 57)
+    batch = solve_batch(p, lam)
+    for k, x in enumerate(lam):
+        one = solve(p, x)
+        np.testing.assert_allclose(batch.omega2[k], one.omega2, rtol=1e-13, atol=1e-10)
+        np.testing.assert_allclose(batch.vectors[k], one.vectors, rtol=0, atol=1e-12)
+
+
+def test_vectorised_tracking_equals_step_by_step_tracking():
+    # through and past the coalescence of modes 1 and 2 (lambda_cr = 343.1)
+    p = pencil(assemble(6, "ss"))
+    sol = solve_batch(p, np.linspace(300.0, 420.0, 301))
+    a, b = track(sol), track_loop(sol)
+    np.testing.assert_array_equal(a.omega2, b.omega2)
+    np.testing.assert_allclose(a.vectors, b.vectors, rtol=0, atol=1e-12)
+    assert np.array_equal(sol.omega2, solve_batch(p, np.linspace(300.0, 420.0, 301)).omega2)
+
+
+def test_sweep_angle_equals_the_per_point_angle():
+    p = pencil(assemble(8, "ss"))
+    lam = np.linspace(0.0, 340.0, 40)
+    for ip, mass in (("euclidean", None), ("mass", p.mass)):
+        sw = sweep(p, lam, inner_product=ip)
+        per_point = [float(angle_between(sw.vectors[k, :, 0], sw.vectors[k, :, 1], mass))
+                     for k in range(lam.size)]
+        np.testing.assert_allclose(sw.angle_deg, per_point, rtol=0, atol=1e-10)
+
+
+def test_single_point_sweep():
+    sw = sweep(pencil(assemble(4, "ss")), [100.0])
+    assert sw.omega2.shape == (1, 8) and sw.angle_deg.shape == (1,)
