@@ -161,3 +161,17 @@ def test_cli_study_error_is_one_line(tmp_path, capsys):
     assert main(["study", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "grid.elements = []" in err
+
+
+@pytest.mark.parametrize("name", ["grid.toml", "control.toml"])
+def test_example_studies(name, tmp_path):
+    from pathlib import Path
+
+    from panelflutter.studies import load_study
+
+    spec = load_study(Path(__file__).parent.parent / "examples" / "studies" / name)
+    assert spec.size > 1
+    if name == "grid.toml":  # the controlled one is a few minutes of LQR designs
+        run = run_study(spec, tmp_path / "grid.nc")
+        assert run.computed == spec.size == 60
+        assert int(_open(tmp_path / "grid.nc")["done"].sum()) == 60
