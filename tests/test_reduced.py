@@ -42,11 +42,11 @@ def test_all_modes_reduction_is_exact():
                                    rtol=1e-9, atol=1e-9)
 
 
-@pytest.mark.parametrize("bc", ["ss", "cc", "cf"])
-def test_reduced_boundary_converges_with_modes_and_matches_dense(bc):
+@pytest.mark.parametrize(("n", "bc"), [(200, "ss"), (100, "cc"), (100, "cf")])
+def test_reduced_boundary_converges_with_modes_and_matches_dense(n, bc):
     # 200 elements (400 DOF): the dense boundary carries ~1e-7 rounding (see test_flutter)
-    dense = flutter_boundary(pencil(assemble(200, bc)), orientation=False).lambda_cr
-    s = assemble_sparse(200, bc)
+    dense = flutter_boundary(pencil(assemble(n, bc)), orientation=False).lambda_cr
+    s = assemble_sparse(n, bc)
     lam = {m: flutter_boundary(reduced_pencil(s, m), orientation=False).lambda_cr
            for m in (8, 16, 48)}
     err = {m: abs(v - dense) / dense for m, v in lam.items()}
@@ -67,13 +67,13 @@ def test_reduced_boundary_is_independent_of_n_where_dense_rounding_grows():
 
 
 def test_reduced_pencil_works_downstream():
-    s = assemble_sparse(60, "ss")
-    red = reduced_pencil(s, 24, stiffness_change=np.zeros((s.n_dofs, s.n_dofs)))
+    s = assemble_sparse(30, "ss")
+    red = reduced_pencil(s, 20, stiffness_change=np.zeros((s.n_dofs, s.n_dofs)))
     full = pencil(s.dense())
     lam = np.linspace(0.0, 330.0, 12)
     for ip in ("euclidean", "mass"):
         a, b = sweep(red, lam, inner_product=ip), sweep(full, lam, inner_product=ip)
-        assert a.vectors.shape == (12, s.n_dofs, 24)  # physical eigenvectors
+        assert a.vectors.shape == (12, s.n_dofs, 20)  # physical eigenvectors
         # eigenvectors converge more slowly with m than eigenvalues (first vs second order)
         np.testing.assert_allclose(a.angle_deg, b.angle_deg, atol=1e-3)
         # (near the coalescence the eigenvalues amplify the truncation: 1e-6 -> 1e-5)

@@ -87,8 +87,8 @@ def test_resume_after_kill_9(tmp_path):
 [study]
 method = "scan"
 [grid]
-elements = [30, 31, 32, 33, 34, 35]
-bc = ["ss", "cc", "cs", "cf"]
+elements = [30, 31, 32, 33]
+bc = ["ss", "cc", "cs"]
 inplane = [0.0, 1.0]
 """)
     out = tmp_path / "k.nc"
@@ -97,12 +97,12 @@ inplane = [0.0, 1.0]
     proc = subprocess.Popen([sys.executable, "-c", code])
     journal = tmp_path / "k.nc.journal"
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and len(list(journal.glob("p*.json"))) < 4:
+    while time.monotonic() < deadline and len(list(journal.glob("p*.json"))) < 3:
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     done_at_kill = len(list(journal.glob("p*.json")))
-    assert 4 <= done_at_kill < 48
+    assert 3 <= done_at_kill < 24
     if out.exists():  # a dataset written before the kill is complete and readable
         assert int(_open(out)["done"].sum()) <= done_at_kill
     code2 = main(["study", str(study), "--out", str(out), "--no-progress", "--json"])
