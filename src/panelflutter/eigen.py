@@ -63,8 +63,11 @@ class Pencil:
 
     def to_physical(self, y: np.ndarray) -> np.ndarray:
         """Map standard-form eigenvectors (columns, any leading batch axes) to phi = L^-T y."""
-        lt = self.chol.T
-        phi = np.linalg.solve(np.broadcast_to(lt, y.shape[:-2] + lt.shape), y)
+        n, m = y.shape[-2], y.shape[-1]
+        # one triangular solve for all right-hand sides (a BLAS trsm, not P LU solves)
+        rhs = np.moveaxis(y, -2, 0).reshape(n, -1)
+        phi = sla.solve_triangular(self.chol, rhs, lower=True, trans="T")
+        phi = np.moveaxis(phi.reshape((n,) + y.shape[:-2] + (m,)), 0, -2)
         return phi if self.basis is None else np.matmul(self.basis, phi)
 
 

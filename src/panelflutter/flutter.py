@@ -30,6 +30,12 @@ Two solvers locate the coalescence (``method=``):
 * ``"scan"`` - the robust path: a coarse scan with ``step`` brackets the first unstable lambda,
   Brent's method finds the root (about 200 + 10 full solves).
 
+Special cases: a pencil already unstable at lambda = 0 (e.g. buckled by in-plane compression)
+returns lambda_cr = 0 after the single solve at 0; divergence (the lowest Omega^2 crossing zero,
+e.g. the reverse cantilever fc) is solved like flutter with the target Re Omega^2_1 instead of
+s(lambda).  The corrector stops at 1e-12 relative or when the target is below its rounding level
+(:data:`NOISE_FACTOR` eps max|Omega^2|), whichever comes first.
+
 Both detect an instability only if it is still present at a scan point; the fast path's
 predictor scans twice as finely as ``step``.
 """
