@@ -13,11 +13,24 @@ from typing import Any
 
 import numpy as np
 
-from panelflutter.aero import dynamic_pressure
+from panelflutter.aero import damping_parameter, dynamic_pressure
 from panelflutter.assembly import assemble
-from panelflutter.config import BoundarySpec, Case, SweepSpec
-from panelflutter.eigen import pencil, sweep
-from panelflutter.flutter import NoInstabilityError, damped_flutter_boundary, flutter_boundary
+from panelflutter.config import (
+    BoundarySpec,
+    Case,
+    ControlSpec,
+    PredictSpec,
+    SimulateSpec,
+    SweepSpec,
+)
+from panelflutter.control import closed_loop_boundary, design_lqr
+from panelflutter.eigen import Pencil, pencil, sweep
+from panelflutter.flutter import (
+    FlutterBoundary,
+    NoInstabilityError,
+    damped_flutter_boundary,
+    flutter_boundary,
+)
 
 
 def run_case(case: Case) -> dict[str, dict[str, Any]]:
@@ -65,6 +78,9 @@ def _physical(case: Case, lambda_cr: float, omega_cr: float) -> dict[str, Any]:
         out["frequency_cr_hz"] = omega_cr * math.sqrt(scale) / (2 * math.pi)
         if case.flow is not None:
             out["dynamic_pressure_cr_pa"] = dynamic_pressure(lambda_cr, case.flow.mach, panel)
+    flow = case.to_flow()
+    if flow is not None:  # g_a of Eq. (5) at the operating point, for boundary.damping
+        out["damping_parameter"] = damping_parameter(flow, case.panel.to_panel())
     lam = case.operating_lambda()
     if lam is not None:
         out["lambda"] = lam
@@ -90,7 +106,120 @@ def _sweep(case: Case, spec: SweepSpec) -> dict[str, Any]:
     }
 
 
+def _control(case: Case, specs: list[ControlSpec]) -> dict[str, Any]:
+    """Every controller of the case; the same numbers as :func:`panelflutter.paper.compute_row`."""
+    panel = case.panel
+    system = panel.system()
+    lam_max, step = specs[0].lambda_max, specs[0].step
+    unc = _boundary_or_none(pencil(system, inplane=panel.inplane), lam_max, step)
+    rows = []
+    for i, spec in enumerate(specs):
+        layout = case.layout(i)
+        try:
+            design = design_lqr(system, layout, spec.design_pressure, spec.q, spec.r,
+                                weight_units=spec.weight_units)
+        except ValueError as exc:
+            raise ValueError(f"control[{i}]: {exc}") from None
+        p = pencil(system, inplane=panel.inplane, stiffness_change=design.stiffness_change)
+        b = _boundary_or_none(p, spec.lambda_max, spec.step)
+        full = None
+        if spec.full:
+            full = closed_loop_boundary(system, design, lambda_max=spec.lambda_max,
+                                        step=2 * spec.step).lambda_cr
+        rows.append({
+            "layout": spec.layout,
+            "elements": list(layout.elements),
+            "actuator_model": spec.actuator_model,
+            "design_pressure": spec.design_pressure,
+            "q": spec.q,
+            "r": spec.r,
+            "weight_units": spec.weight_units,
+            "lambda_cr": None if b is None else b.lambda_cr,
+            "kind": "none" if b is None else b.kind,
+            "lambda_orientation": None if b is None else b.lambda_orientation,
+            "mode_pair": None if b is None else list(b.mode_pair),
+            "lambda_cr_full": full,
+            "excluded_modes": list(design.excluded_modes),
+            "riccati_residual": design.residual,
+        })
+    return {
+        "lambda_cr_uncontrolled": None if unc is None else unc.lambda_cr,
+        "controllers": rows,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
+def _boundary_or_none(p: Pencil, lambda_max: float, step: float) -> FlutterBoundary | None:
+    try:
+        return flutter_boundary(p, lambda_max=lambda_max, step=step, rtol=1e-10)
+    except NoInstabilityError:
+        return None
+
+
+def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
+    """As ``panelflutter predict --json``."""
+    from panelflutter.predict import data_lambdas, measure, predict, sample
+
+    panel = case.panel
+    system = assemble(panel.elements, panel.bc)
+    p = pencil(system, inplane=panel.inplane)
+    true = flutter_boundary(p, orientation=False)
+    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, spec.start)
+    if spec.sensors is None and spec.noise == 0 and spec.frequency_noise is None:
+        data = sample(p, lam)
+        where: str = "model"
+    else:
+        where = str(spec.sensors or "5")
+        data = measure(p, system, lam, sensors=where, noise=spec.noise,
+                       frequency_noise=spec.frequency_noise,
+                       rng=np.random.default_rng(spec.seed))
+    pred = predict(data, spec.method, law=spec.law, level=spec.level)
+    return {
+        "lambda_cr_predicted": pred.lambda_cr,
+        "interval": list(pred.interval),
+        "lambda_cr_true": true.lambda_cr,
+        "relative_error": pred.lambda_cr / true.lambda_cr - 1,
+        "lead_time": pred.lead_time,
+        "method": spec.method,
+        "law": pred.law,
+        "level": spec.level,
+        "standard_error": pred.standard_error,
+        "lambda_top": pred.lambda_top,
+        "points": spec.points,
+        "sensors": where,
+        "noise": spec.noise,
+        "seed": spec.seed,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
+def _simulate(case: Case, spec: SimulateSpec) -> dict[str, Any]:
+    """As ``panelflutter simulate --json``."""
+    from panelflutter.simulate import eigen_growth_rate, simulate
+
+    panel = case.panel
+    system = assemble(panel.elements, panel.bc)
+    resp = simulate(system, lam=spec.lambda_, ramp=spec.ramp, duration=spec.duration,
+                    steps=spec.steps, damping=spec.damping)
+    lam_end = float(resp.lambdas[-1])
+    return {
+        "growth_rate_measured": resp.growth_rate() if spec.lambda_ is not None else None,
+        "growth_rate_eigenvalues": eigen_growth_rate(system, lam_end, damping=spec.damping),
+        "lambda_end": lam_end,
+        "peak_deflection": float(np.max(np.abs(resp.deflection(spec.x)))),
+        "time_unit": "tau",
+        "damping": spec.damping,
+        "elements": panel.elements,
+        "bc": panel.bc,
+    }
+
+
 _RUNNERS: dict[str, Callable[[Case, Any], dict[str, Any]]] = {
     "boundary": _boundary,
     "sweep": _sweep,
+    "control": _control,
+    "predict": _predict,
+    "simulate": _simulate,
 }
