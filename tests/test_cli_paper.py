@@ -59,7 +59,7 @@ def test_paper_writes_every_file(capsys, tmp_path):
     assert names == {"tables.json", "tables.json.provenance.json", "tables.md",
                      "report.html"} | figs | shapes
     side = json.loads((out_dir / "tables.json.provenance.json").read_text())
-    assert side["command"] == "paper" and side["input"]["actuator_model"] == "patch"
+    assert side["command"] == "paper" and side["input"]["actuator_model"] == "joint"
     for name in figs | shapes:
         assert (out_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     tables = json.loads((out_dir / "tables.json").read_text())
