@@ -291,7 +291,7 @@ def test_control_weights_need_units():
     [
         ("[predict]\nupto = 1.0", "predict.upto = 1.0: expected a number in (0, 1)"),
         ("[predict]\nupto = 0", "predict.upto = 0: expected a number in (0, 1)"),
-        ("[predict]\nupto = 0.5\npoints = 3", "predict.points = 3: expected an integer >= 6"),
+        ("[predict]\nupto = 0.5\npoints = 3", "predict.points = 3: expected an integer >= 5"),
         ("[predict]\nupto = 0.5\nnoise = -0.1", "predict.noise = -0.1: expected a number >= 0"),
         ("[predict]\nupto = 0.5\nsensors = 1", "predict.sensors = 1: expected 'joints' or"),
         ("[predict]\nupto = 0.5\nsensors = 'all'", "predict.sensors = 'all'"),

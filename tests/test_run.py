@@ -61,12 +61,12 @@ def test_paper_example_matches_the_commands(capsys):
         row = ref[(c["design_pressure"], c["q"])]
         assert c["r"] == DEFAULT_CALIBRATION.r
         assert c["actuator_model"] == DEFAULT_CALIBRATION.actuator_model
-        # The inputs differ from paper.py's in the last bit (pint's psi vs its own factor), and
-        # the patch designs at A_c = 0 (one uncontrollable mode excluded, Riccati residual ~1e-8)
-        # amplify that to ~1e-7; the others agree to ~1e-10.
-        assert c["lambda_cr"] == pytest.approx(row.lambda_cr, rel=1e-6)
-        assert c["lambda_orientation"] == pytest.approx(row.lambda_orientation, rel=1e-6)
-        assert c["lambda_cr_full"] == pytest.approx(row.lambda_cr_full, rel=1e-6)
+        # The inputs differ from paper.py's in the last bit (pint's psi vs its own factor); the
+        # LQR designs amplify that to ~2e-9 (joint actuators; with patch actuators at A_c = 0,
+        # where one mode is unreachable and excluded, to ~1e-7).
+        assert c["lambda_cr"] == pytest.approx(row.lambda_cr, rel=1e-7)
+        assert c["lambda_orientation"] == pytest.approx(row.lambda_orientation, rel=1e-7)
+        assert c["lambda_cr_full"] == pytest.approx(row.lambda_cr_full, rel=1e-7)
         assert c["mode_pair"] == list(row.mode_pair) and c["kind"] == row.kind
 
 
@@ -112,7 +112,7 @@ def test_result_file_is_reproducible_and_has_provenance(capsys, tmp_path):
     prov = data["provenance"]
     assert prov["version"] == __version__ and prov["command"] == "run"
     # the full input, in SI
-    assert prov["input"]["panel"]["length"] == pytest.approx(4.27 * 0.0254, rel=1e-15)
+    assert prov["input"]["panel"]["length"] == pytest.approx(4.273 * 0.0254, rel=1e-15)
     assert "created" not in json.dumps(data)  # no timestamps inside the numerical content
     side = json.loads((outs[0] / "results.json.provenance.json").read_text())
     assert side["sha256"] == hashlib.sha256(a).hexdigest()
@@ -229,13 +229,14 @@ def test_control_section_matches_the_control_command(capsys, tmp_path):
     head = paper.split("[boundary]")[0]
     piezo = "[piezo]" + paper.split("[piezo]")[1].split("# Table 1")[0]
     case = tmp_path / "c.toml"
-    case.write_text(head + piezo + """
+    cal = DEFAULT_CALIBRATION
+    case.write_text(head + piezo + f"""
 [[control]]
 layout = "ends"
-actuator_model = "patch"
+actuator_model = "{cal.actuator_model}"
 design_pressure = 300
 q = 1e-3
-r = 0.147
+r = {cal.r!r}
 lambda_max = 5000
 step = 5
 """)
@@ -244,7 +245,7 @@ step = 5
     res = json.loads(out)["results"]["control"]
     (mine,) = res["controllers"]
     code, out, err = run(capsys, "control", "-n", "4", "--layout", "ends", "--ac", "300",
-                         "--q", "1e-3", "--r", "0.147", "--actuator-model", "patch", "--json")
+                         "--q", "1e-3", "--json")
     assert code == 0, err
     cli = json.loads(out)
     assert cli["length"] == DEFAULT_CALIBRATION.length
@@ -261,13 +262,14 @@ step = 5
 def test_controlled_predict_and_simulate_match_the_commands(capsys, tmp_path):
     paper = (Path(__file__).parent.parent / "examples" / "paper.toml").read_text()
     case = tmp_path / "c.toml"
-    case.write_text(paper.split("[boundary]")[0] + """
+    cal = DEFAULT_CALIBRATION
+    case.write_text(paper.split("[boundary]")[0] + f"""
 [[control]]
 layout = "all"
-actuator_model = "patch"
+actuator_model = "{cal.actuator_model}"
 design_pressure = 400
 q = 1e-4
-r = 0.147
+r = {cal.r!r}
 [predict]
 upto = 0.7
 controller = 0

@@ -211,8 +211,10 @@ def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
         p = pencil(system, inplane=panel.inplane)
         control = None
     law = spec.law or ("auto" if controlled else "even")
+    # a controlled panel's modes need not be orthogonal at lambda = 0: fit the upper half
+    start = spec.start if spec.start is not None else (0.5 if controlled else 0.0)
     true = flutter_boundary(p, orientation=False, lambda_max=5000.0)
-    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, spec.start)
+    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, start)
     if spec.sensors is None and spec.noise == 0 and spec.frequency_noise is None:
         data = sample(p, lam, modes=true.mode_pair)
         where: str = "model"
@@ -237,10 +239,9 @@ def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
         "sensors": where,
         "noise": spec.noise,
         "seed": spec.seed,
-        "mode_pair": list(true.mode_pair),
-        "controlled": control,
         "elements": panel.elements,
         "bc": panel.bc,
+        **({"mode_pair": list(true.mode_pair), "controlled": control} if controlled else {}),
     }
 
 
@@ -272,10 +273,10 @@ def _simulate(case: Case, spec: SimulateSpec) -> dict[str, Any]:
         "lambda_end": lam_end,
         "peak_deflection": float(np.max(np.abs(resp.deflection(x_pos)))),
         "time_unit": unit,
-        "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
         "damping": spec.damping,
         "elements": panel.elements,
         "bc": panel.bc,
+        **({"peak_input": float(np.max(np.abs(resp.inputs)))} if fb is not None else {}),
     }
 
 
