@@ -182,7 +182,26 @@ def parse_study(text: str, source: str = "study") -> StudySpec:
             axes[name] = (_calibration().r,)
         elif controlled and name == "actuator_model":
             axes[name] = (_calibration().actuator_model,)
+    if controlled:
+        _check_layouts(axes, source)
     return StudySpec(axes, float(lambda_max), method, modes, source)
+
+
+def _check_layouts(axes: Mapping[str, tuple[Any, ...]], source: str) -> None:
+    """A layout no element count of the grid can carry is an input error, not a failed point.
+
+    (A layout that fits only some element counts, e.g. "1,6" with elements = [4, 8], is kept:
+    those points are recorded as "design failed".)
+    """
+    from panelflutter.control import actuator_layout
+
+    n_max = max(axes["elements"])
+    for i, lay in enumerate(axes["layout"]):
+        try:
+            actuator_layout(lay, n_max)
+        except ValueError as exc:
+            raise StudyError(f"{source}: grid.layout[{i}]: {exc} (the grid's largest panel has "
+                             f"{n_max} elements)") from None
 
 
 def _table(data: Mapping[str, Any], name: str, source: str) -> dict[str, Any]:
@@ -224,6 +243,8 @@ def _value(v: Any, kind: type, where: str, name: str) -> Any:
             raise StudyError(f"{where} = {v!r}: expected a finite number")
         if name in ("q", "r") and v <= 0:
             raise StudyError(f"{where} = {v!r}: expected a positive weight")
+        if name == "design_pressure" and v < 0:
+            raise StudyError(f"{where} = {v!r}: expected a design pressure A_c >= 0")
         return float(v)
     if not isinstance(v, str):
         raise StudyError(f"{where} = {v!r}: expected a string")
@@ -238,6 +259,12 @@ def _value(v: Any, kind: type, where: str, name: str) -> Any:
     if name == "actuator_model" and v not in ("joint", "patch"):
         raise StudyError(f"{where} = {v!r}: expected 'joint' or 'patch'")
     return v
+
+
+def _version() -> str:
+    from panelflutter import __version__
+
+    return __version__
 
 
 def _calibration() -> Any:
@@ -488,6 +515,7 @@ def to_dataset(spec: StudySpec, results: Mapping[tuple[int, ...], Mapping[str, A
         {name: (dims, arr) for name, arr in arrays.items()} | {"done": (dims, done)},
         coords={k: list(v) for k, v in spec.axes.items()},
         attrs={"study": json.dumps(spec.as_dict()), "digest": spec.digest,
+               "software": "panelflutter", "version": _version(),
                "points_done": int(done.sum()), "points_total": spec.size},
     )
     ds["lambda_cr"].attrs["description"] = "critical nondimensional pressure (NaN: none found)"

@@ -51,6 +51,11 @@ def study_command(study_file: str, workers: int, scheduler: str | None, out: str
             bar.close()
     import xarray as xr
 
+    from panelflutter.provenance import write_sidecar
+
+    write_sidecar(run.path, "study", {**spec.as_dict(), "workers": workers,
+                                      "scheduler": scheduler})
+
     with xr.open_dataset(run.path, engine="h5netcdf") as ds:
         kinds = summary({"kind": k} for k in ds["kind"].values.ravel())
     info = {"out": str(run.path), "points": run.total, "computed": run.computed,
