@@ -136,6 +136,54 @@ def test_bad_input_exit_2_one_line(capsys, cmd, args, needle):
     assert needle in err
 
 
+STUDIES = [
+    ("[grid\n", "not valid TOML"),
+    ("[grid]\nelemnts = [4]\n", "grid.elemnts: unknown axis"),
+    ("[grid]\nbc = ['ss']\n", "grid.elements: missing"),
+    ("[grid]\nelements = [0]\n", "grid.elements[0] = 0: expected an integer >= 1"),
+    ("[grid]\nelements = [2.5]\n", "grid.elements[0] = 2.5: expected an integer >= 1"),
+    ("[grid]\nelements = [4]\nbc = ['xx']\n", "bc = 'xx'"),
+    ("[grid]\nelements = [4]\ninplane = [nan]\n", "grid.inplane[0] = nan: expected a finite"),
+    ("[study]\nlambda_max = -1\n[grid]\nelements = [4]\n", "study.lambda_max = -1"),
+    ("[study]\nlambda_max = inf\n[grid]\nelements = [4]\n", "study.lambda_max = inf"),
+    ("[grid]\nelements = [4]\nlayout = ['middle']\ndesign_pressure = [300]\nq = [1e-4]\n",
+     "grid.layout[0]: layout = 'middle'"),
+    ("[grid]\nelements = [4]\nlayout = ['1,9']\ndesign_pressure = [300]\nq = [1e-4]\n",
+     "elements [9] are outside 1..4"),
+    ("[grid]\nelements = [4]\nlayout = ['all']\ndesign_pressure = [-5]\nq = [1e-4]\n",
+     "grid.design_pressure[0] = -5: expected a design pressure A_c >= 0"),
+    ("[grid]\nelements = [4]\nlayout = ['all']\ndesign_pressure = [inf]\nq = [1e-4]\n",
+     "grid.design_pressure[0] = inf: expected a finite number"),
+    ("[grid]\nelements = [4]\nlayout = ['all']\ndesign_pressure = [300]\nq = [0]\n",
+     "grid.q[0] = 0: expected a positive weight"),
+    ("[grid]\nelements = [4]\nlayout = ['all']\ndesign_pressure = [300]\nq = [1]\n"
+     "r = [-1]\n", "grid.r[0] = -1: expected a positive weight"),
+    ("[grid]\nelements = [4]\nlayout = ['all']\ndesign_pressure = [300]\n", "grid.q: missing"),
+]
+
+
+@pytest.mark.parametrize(("text", "needle"), STUDIES)
+def test_bad_study_exit_2_one_line(capsys, tmp_path, text, needle):
+    f = tmp_path / "s.toml"
+    f.write_text(text)
+    code = main(["study", str(f), "--no-progress"])
+    out, err = capsys.readouterr()
+    assert code == 2, err
+    assert out == "" and err.count("\n") == 1 and err.startswith("panelflutter: error: ")
+    assert needle in err
+    assert not (tmp_path / "s.nc").exists()
+
+
+def test_study_output_folder_that_cannot_be_written(capsys, tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text("[grid]\nelements = [4]\n")
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code = main(["study", str(f), "--no-progress", "--out", str(blocker / "s.nc")])
+    _, err = capsys.readouterr()
+    assert code == 2 and err.count("\n") == 1 and err.startswith("panelflutter: error: ")
+
+
 def test_output_file_in_unwritable_place(capsys, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")

@@ -48,3 +48,19 @@ def test_npz_is_reproducible(tmp_path):
     assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
     with np.load(tmp_path / "a.npz") as f:
         assert np.array_equal(f["shapes"], np.eye(3)) and np.array_equal(f["t"], a["t"])
+
+
+def test_study_dataset_and_sidecar_carry_the_provenance(capsys, tmp_path):
+    import xarray as xr
+
+    from panelflutter.cli import main
+
+    f = tmp_path / "s.toml"
+    f.write_text("[grid]\nelements = [3]\nbc = ['ss', 'cc']\n")
+    assert main(["study", str(f), "--no-progress", "--out", str(tmp_path / "s.nc")]) == 0
+    capsys.readouterr()
+    with xr.open_dataset(tmp_path / "s.nc", engine="h5netcdf") as ds:
+        assert ds.attrs["version"] == __version__ and "study" in ds.attrs
+    side = json.loads((tmp_path / "s.nc.provenance.json").read_text())
+    assert side["command"] == "study" and side["input"]["axes"]["bc"] == ["ss", "cc"]
+    assert side["sha256"] == hashlib.sha256((tmp_path / "s.nc").read_bytes()).hexdigest()
