@@ -61,6 +61,9 @@ def test_study_dataset_and_sidecar_carry_the_provenance(capsys, tmp_path):
     capsys.readouterr()
     with xr.open_dataset(tmp_path / "s.nc", engine="h5netcdf") as ds:
         assert ds.attrs["version"] == __version__ and "study" in ds.attrs
+    assert main(["study", str(f), "--no-progress", "--out", str(tmp_path / "t.nc")]) == 0
+    capsys.readouterr()
+    assert (tmp_path / "s.nc").read_bytes() == (tmp_path / "t.nc").read_bytes()
     side = json.loads((tmp_path / "s.nc.provenance.json").read_text())
     assert side["command"] == "study" and side["input"]["axes"]["bc"] == ["ss", "cc"]
     assert side["sha256"] == hashlib.sha256((tmp_path / "s.nc").read_bytes()).hexdigest()
