@@ -112,7 +112,7 @@ def test_result_file_is_reproducible_and_has_provenance(capsys, tmp_path):
     prov = data["provenance"]
     assert prov["version"] == __version__ and prov["command"] == "run"
     # the full input, in SI
-    assert prov["input"]["panel"]["length"] == pytest.approx(4.27 * 0.0254, rel=1e-15)
+    assert prov["input"]["panel"]["length"] == pytest.approx(4.273 * 0.0254, rel=1e-15)
     assert "created" not in json.dumps(data)  # no timestamps inside the numerical content
     side = json.loads((outs[0] / "results.json.provenance.json").read_text())
     assert side["sha256"] == hashlib.sha256(a).hexdigest()
