@@ -12,7 +12,12 @@ from panelflutter.control import mode_voltages as _mode_voltages
 from panelflutter.eigen import pencil, solve
 from panelflutter.flutter import NoInstabilityError, flutter_boundary
 from panelflutter.model import BoundaryConditions, Panel
-from panelflutter.paper import DEFAULT_CALIBRATION, PAPER_MATERIAL, PAPER_PIEZO
+from panelflutter.paper import (
+    DEFAULT_CALIBRATION,
+    PAPER_MATERIAL,
+    PAPER_PIEZO,
+    PATCH_CALIBRATION,
+)
 from panelflutter.piezo import moment_per_volt
 
 
@@ -24,26 +29,35 @@ from panelflutter.piezo import moment_per_volt
               help="Design pressure A_c of the LQR (lambda of the design model).")
 @click.option("--q", "q", type=FiniteFloat(0.0, strict=True), required=True,
               help="State weight, Q = q I (paper's inch-lbf units).")
-@click.option("--r", "r", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.r,
-              show_default=True, help="Control weight, R = r I (calibrated default).")
+@click.option("--r", "r", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Control weight, R = r I [default: the calibration of the actuator model, "
+              f"{DEFAULT_CALIBRATION.r:g} for joint, {PATCH_CALIBRATION.r:g} for patch].")
 @click.option("--actuator-model", type=click.Choice(ACTUATOR_MODELS),
               default=DEFAULT_CALIBRATION.actuator_model,
               show_default=True, help="joint: a moment per joint; patch: one per piezo patch.")
 @bc_option
-@click.option("--length", type=FiniteFloat(0.0, strict=True), default=DEFAULT_CALIBRATION.length,
-              show_default=True, help="Panel length l [m] (calibrated default).")
-@click.option("--thickness", type=FiniteFloat(0.0, strict=True),
-              default=DEFAULT_CALIBRATION.thickness, show_default=True,
-              help="Panel thickness t [m] (calibrated default).")
+@click.option("--length", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Panel length l [m] [default: the calibration of the actuator model].")
+@click.option("--thickness", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Panel thickness t [m] [default: the calibration of the actuator model].")
 @click.option("--lambda-max", type=FiniteFloat(0.0, strict=True), default=5000.0,
               show_default=True, help="Search limit for the boundaries.")
 @json_option
 def control_command(
-    elements: int, layout: str, a_c: float, q: float, r: float, actuator_model: str, bc: str,
-    length: float, thickness: float, lambda_max: float, as_json: bool,
+    elements: int, layout: str, a_c: float, q: float, r: float | None, actuator_model: str,
+    bc: str, length: float | None, thickness: float | None, lambda_max: float, as_json: bool,
 ) -> None:
-    """LQR control with piezo moments: controlled, full closed-loop and uncontrolled boundaries."""
+    """LQR control with piezo moments: controlled, full closed-loop and uncontrolled boundaries.
+
+    The panel is the paper's (material as printed) with the calibrated l, t and r of the chosen
+    actuator model unless given; q and r weigh the state in inches and the moments in lbf in/in.
+    """
     from panelflutter.assembly import assemble_panel
+
+    cal = DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
+    r = cal.r if r is None else r
+    length = cal.length if length is None else length
+    thickness = cal.thickness if thickness is None else thickness
 
     panel = Panel(length, thickness, PAPER_MATERIAL, BoundaryConditions.parse(bc))
     system = assemble_panel(panel, elements)
