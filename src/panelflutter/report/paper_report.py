@@ -95,6 +95,8 @@ def _mode_shape_figure(case: ModeShapeCase, calibration: Calibration):  # noqa: 
         xu, wu = mode_shapes(p_u, lam, n)
         xc, wc = mode_shapes(p_c, lam, n)
         for m in range(3):
+            if np.dot(wc[m], wu[m]) < 0:  # an eigenvector's sign is arbitrary: align for display
+                wc[m] = -wc[m]
             ax = axes[m, c]
             ax.plot(xu, wu[m], "--", color="grey", label="uncontrolled")
             ax.plot(xc, wc[m], color="C0", label="controlled")
