@@ -76,3 +76,14 @@ def test_paper_writes_every_file(capsys, tmp_path):
     # self-contained: every image is embedded, nothing is fetched
     assert len(re.findall(r'src="data:image/png;base64,', page)) == len(figs | shapes)
     assert not re.search(r'(src|href)="(?!data:)', page)
+
+
+def test_result_files_have_normal_permissions(tmp_path):
+    import os
+
+    from panelflutter.io import write_json
+
+    write_json(tmp_path / "x.json", {"a": 1})
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "x.json").stat().st_mode & 0o777 == 0o666 & ~umask
