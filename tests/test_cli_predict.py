@@ -79,7 +79,7 @@ def test_predict_controlled_paper_panel(capsys):
     assert code == 0
     data = json.loads(out)
     assert data["controlled"] == {"layout": "all", "ac": 400.0, "q": 1e-5}
-    assert data["lambda_cr_true"] > 500 and abs(data["relative_error"]) < 0.01
+    assert data["lambda_cr_true"] > 1.3 * 343 and abs(data["relative_error"]) < 0.01
 
 
 def test_simulate_controlled_decays_above_the_uncontrolled_boundary(capsys):

@@ -235,8 +235,8 @@ class PredictSpec(_Section):
     upto: float = Field(gt=0, lt=1, description="Largest lambda of the data, as a fraction of "
                         "the true boundary.")
     points: int = Field(20, ge=6, description="Number of sub-critical lambda values.")
-    start: float = Field(0.0, ge=0, description="First lambda as a fraction of the largest "
-                         "(0: top / points).")
+    start: float | None = Field(None, ge=0, description="First lambda as a fraction of the "
+                                "largest (0: top / points; default 0, 0.5 with a controller).")
     noise: float = Field(0.0, ge=0, description="Relative mode-shape noise (0.01 = 1 %).")
     frequency_noise: float | None = Field(None, ge=0, description="Relative noise on the "
                                           "frequencies (default: noise / 10).")

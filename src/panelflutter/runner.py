@@ -212,7 +212,8 @@ def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
         control = None
     law = spec.law or ("auto" if controlled else "even")
     true = flutter_boundary(p, orientation=False, lambda_max=5000.0)
-    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, spec.start)
+    start = spec.start if spec.start is not None else (0.5 if controlled else 0.0)
+    lam = data_lambdas(spec.upto * true.lambda_cr, spec.points, start)
     if spec.sensors is None and spec.noise == 0 and spec.frequency_noise is None:
         data = sample(p, lam, modes=true.mode_pair)
         where: str = "model"

@@ -22,7 +22,7 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
 @bc_option
 @click.option("--upto", type=FiniteFloat(0.0, strict=True), required=True,
               help="Largest lambda of the data, as a fraction of the true boundary (0 < f < 1).")
-@click.option("--points", type=click.IntRange(min=5), default=12, show_default=True,
+@click.option("--points", type=click.IntRange(min=6), default=20, show_default=True,
               help="Number of sub-critical lambda values.")
 @click.option("--start", type=FiniteFloat(0.0), default=None,
               help="First lambda as a fraction of the largest (0: top / points) "
@@ -45,13 +45,18 @@ from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, 
               help="Control: design pressure A_c (>= 0).")
 @click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
               help="Control: state weight q (paper's units).")
+@click.option("--r", "r_weight", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Control: weight r [default: the paper calibration's].")
+@click.option("--actuator-model", type=click.Choice(("joint", "patch")), default=None,
+              help="Control: actuator model [default: the paper calibration's].")
 @click.option("--level", type=FiniteFloat(0.0, strict=True), default=0.9, show_default=True,
               help="Confidence level of the interval.")
 @json_option
 def predict_command(
     elements: int, bc: str, upto: float, points: int, start: float | None, noise: float,
     frequency_noise: float | None, sensors: str | None, seed: int, method: str, law: str | None,
-    layout: str | None, ac: float | None, q_weight: float | None, level: float, as_json: bool,
+    layout: str | None, ac: float | None, q_weight: float | None, r_weight: float | None,
+    actuator_model: str | None, level: float, as_json: bool,
 ) -> None:
     """Predict lambda_cr from the two lowest modes at POINTS lambdas up to UPTO x lambda_cr."""
     if not upto < 1:
@@ -60,7 +65,8 @@ def predict_command(
     if controlled:
         if None in (layout, ac, q_weight):
             raise click.UsageError("control needs all of --layout, --ac and --q")
-        system, p = _controlled(elements, bc, str(layout), float(ac), float(q_weight))  # type: ignore[arg-type]
+        system, p = _controlled(elements, bc, str(layout), float(ac), float(q_weight),  # type: ignore[arg-type]
+                                r_weight, actuator_model)
     else:
         system = assemble(elements, bc)
         p = pencil(system)
@@ -95,11 +101,10 @@ def predict_command(
             "sensors": where,
             "noise": noise,
             "seed": seed,
+            "mode_pair": list(true.mode_pair),
+            "controlled": {"layout": layout, "ac": ac, "q": q_weight} if controlled else None,
             "elements": elements,
             "bc": bc,
-            # keys of the uncontrolled output are those of ``panelflutter run`` ([predict])
-            **({"mode_pair": list(true.mode_pair),
-                "controlled": {"layout": layout, "ac": ac, "q": q_weight}} if controlled else {}),
         })
     else:
         click.echo(
@@ -111,7 +116,8 @@ def predict_command(
 
 
 def _controlled(
-    elements: int, bc: str, layout: str, ac: float, q: float
+    elements: int, bc: str, layout: str, ac: float, q: float, r: float | None = None,
+    model: str | None = None,
 ) -> tuple[PanelSystem, Pencil]:
     """The paper's panel with the stiffness change of the LQR designed at A_c."""
     from dataclasses import replace
@@ -124,6 +130,6 @@ def _controlled(
     panel = replace(CAL.panel(), bc=BoundaryConditions.parse(bc))
     system = assemble_panel(panel, elements)
     spec = [int(e) for e in layout.split(",")] if layout[:1].isdigit() else layout
-    act = actuator_layout(spec, elements, CAL.actuator_model)
-    design = design_lqr(system, act, ac, q, CAL.r)
+    act = actuator_layout(spec, elements, model or CAL.actuator_model)
+    design = design_lqr(system, act, ac, q, CAL.r if r is None else r)
     return system, pencil(system, stiffness_change=design.stiffness_change)

@@ -40,6 +40,10 @@ from panelflutter.simulate import Feedback, eigen_growth_rate, simulate
               help="Control: design pressure A_c (>= 0).")
 @click.option("--q", "q_weight", type=FiniteFloat(0.0, strict=True), default=None,
               help="Control: state weight q (paper's units).")
+@click.option("--r", "r_weight", type=FiniteFloat(0.0, strict=True), default=None,
+              help="Control: weight r [default: the paper calibration's].")
+@click.option("--actuator-model", type=click.Choice(("joint", "patch")), default=None,
+              help="Control: actuator model [default: the paper calibration's].")
 @click.option("--stiffness-only", is_flag=True, help="Control: feed back only G1 (Delta K).")
 @click.option("--frames", default=None,
               help="Write t, x and the deflected shapes (animation frames) to this .npz file.")
@@ -47,7 +51,8 @@ from panelflutter.simulate import Feedback, eigen_growth_rate, simulate
 def simulate_command(
     elements: int, bc: str, lam: float | None, ramp: tuple[float, float] | None,
     duration: float, steps: int, damping: float, x_pos: float, png: str | None,
-    layout: str | None, ac: float | None, q_weight: float | None, stiffness_only: bool,
+    layout: str | None, ac: float | None, q_weight: float | None, r_weight: float | None,
+    actuator_model: str | None, stiffness_only: bool,
     frames: str | None, as_json: bool,
 ) -> None:
     """Simulate Eq. (3) with damping from an initial disturbance (at --lambda or on a --ramp)."""
@@ -60,7 +65,8 @@ def simulate_command(
     if (layout, ac, q_weight) != (None, None, None):
         if None in (layout, ac, q_weight):
             raise click.UsageError("control needs all of --layout, --ac and --q")
-        system, fb = _controlled(elements, bc, str(layout), float(ac), float(q_weight))  # type: ignore[arg-type]
+        system, fb = _controlled(elements, bc, str(layout), float(ac), float(q_weight),  # type: ignore[arg-type]
+                                 r_weight, actuator_model)
         if stiffness_only:
             fb = fb.stiffness_only()
         duration = duration / float(np.sqrt(system.frequency_scale))
@@ -90,11 +96,10 @@ def simulate_command(
             "lambda_end": lam_end,
             "peak_deflection": float(np.max(np.abs(resp.deflection(x_pos)))),
             "time_unit": unit,
+            "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
             "damping": damping,
             "elements": elements,
             "bc": bc,
-            # keys of the uncontrolled output are those of ``panelflutter run`` ([simulate])
-            **({"peak_input": float(np.max(np.abs(resp.inputs)))} if fb is not None else {}),
         })
     else:
         rate = "n/a (ramp)" if measured is None else f"{measured:.6g}"
@@ -103,7 +108,8 @@ def simulate_command(
 
 
 def _controlled(
-    elements: int, bc: str, layout: str, ac: float, q: float
+    elements: int, bc: str, layout: str, ac: float, q: float, r: float | None = None,
+    model: str | None = None,
 ) -> tuple[PanelSystem, Feedback]:
     """The paper's SI panel and the full LQR feedback designed at A_c."""
     from dataclasses import replace
@@ -116,5 +122,6 @@ def _controlled(
     panel = replace(CAL.panel(), bc=BoundaryConditions.parse(bc))
     system = assemble_panel(panel, elements)
     spec = [int(e) for e in layout.split(",")] if layout[:1].isdigit() else layout
-    design = design_lqr(system, actuator_layout(spec, elements, CAL.actuator_model), ac, q, CAL.r)
+    act = actuator_layout(spec, elements, model or CAL.actuator_model)
+    design = design_lqr(system, act, ac, q, CAL.r if r is None else r)
     return system, Feedback(design.input_matrix, design.gain)
