@@ -176,8 +176,9 @@ def test_sensor_spec_validation(spec):
 
 def test_paper_table1_controlled_rows():
     # the controlled rows of the paper's Table 1 (control.design_lqr on the calibrated panel),
-    # data up to 70 %, law "auto" on the upper half: the target is 1 %; measured, 6 of
-    # the 7 rows meet it and the seventh (A_c = 0, q = 0.01) is at -1.2 % (README, "Lead time")
+    # data up to 70 %, law "auto" on the upper half: the target is 1 %; measured with the
+    # joint calibration all 7 rows meet it (max 0.37 %; with the earlier patch calibration 6 of
+    # 7, the seventh at -1.2 %: the bounds below hold for both; README, "Lead time")
     from panelflutter import paper
 
     cal = paper.DEFAULT_CALIBRATION
