@@ -241,7 +241,8 @@ def _predict(case: Case, spec: PredictSpec) -> dict[str, Any]:
         "seed": spec.seed,
         "elements": panel.elements,
         "bc": panel.bc,
-        **({"mode_pair": list(true.mode_pair), "controlled": control} if controlled else {}),
+        "mode_pair": list(true.mode_pair),
+        "controlled": control,
     }
 
 
@@ -276,7 +277,7 @@ def _simulate(case: Case, spec: SimulateSpec) -> dict[str, Any]:
         "damping": spec.damping,
         "elements": panel.elements,
         "bc": panel.bc,
-        **({"peak_input": float(np.max(np.abs(resp.inputs)))} if fb is not None else {}),
+        "peak_input": float(np.max(np.abs(resp.inputs))) if fb is not None else None,
     }
 
 
