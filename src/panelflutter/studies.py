@@ -356,6 +356,8 @@ def run_study(
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers = {workers!r}: expected an integer >= 1")
     path = Path(out)
+    for stale in path.parent.glob(f".{path.name}.*"):  # a dataset write cut by a kill
+        stale.unlink(missing_ok=True)
     journal = Journal(path.with_name(path.name + ".journal"), spec)
     results = journal.load()
     results.update({k: v for k, v in _load_dataset(path, spec).items() if k not in results})
