@@ -177,3 +177,16 @@ def test_example_studies(name, tmp_path):
         run = run_study(spec, tmp_path / "grid.nc")
         assert run.computed == spec.size == 60
         assert int(_open(tmp_path / "grid.nc")["done"].sum()) == 60
+
+
+def test_cli_on_a_dask_scheduler_with_progress_bar(tmp_path, capsys):
+    from distributed import LocalCluster
+
+    study = tmp_path / "d.toml"
+    study.write_text(SMALL)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        code = main(["study", str(study), "--scheduler", cluster.scheduler_address, "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0 and json.loads(out)["computed"] == 12
+    assert "12/12" in err and "pt/s" in err  # tqdm: done / total and the rate
