@@ -25,8 +25,9 @@ Two solvers locate the coalescence (``method=``):
   the full model is stable there and that the predictor's spectrum matches it; any doubt (no
   instability predicted, an instability of another pair or kind met on the way, a mismatch, no
   bracket after a few steps) falls back to the scan.  The orientation boundary is the zero of a
-  quadratic fit of theta^2 at three points just below lambda_cr.  Typically 9 full solves
-  without and 12 with the orientation boundary, to 1e-12.
+  quadratic fit of theta^2 at three points just below lambda_cr.  Typically 4 to 7 full solves
+  to 1e-12 (or the rounding level), 3 more for the orientation boundary
+  (``bench/boundary_solves.py``).
 * ``"scan"`` - the robust path: a coarse scan with ``step`` brackets the first unstable lambda,
   Brent's method finds the root (about 200 + 10 full solves).
 

@@ -11,14 +11,19 @@ a Galerkin projection: its eigenvalues converge to the full model's as m grows, 
 the in-vacuo part, and the coalescence of the lowest pair converges fast because piston theory
 couples mode j mostly to its neighbours.  Measured (tests/test_reduced.py, README):
 
-* the boundary with m modes agrees with the converged one to ~1e-6 relative at m = 24 and to
-  ~1e-9 at m = 48 for ss and cc panels at any N (the error depends on m, not on N);
+* the boundary with m modes agrees with the converged one to ~5e-7 relative at m = 24 and to
+  ~1e-8 at m = 48 for ss, cc and cf panels at any N (the error depends on m, not on N);
 * with m = n (all modes) the reduction is exact (an orthogonal change of basis).
 
-"Exact enough" therefore means: m >= 48 for a 1e-8 boundary, or check by doubling m.  The
-reduction is also *better conditioned* than the dense solve: the dense standard form carries the
-largest eigenvalue ~ 720 N^4, whose rounding (eps max|Omega^2|) limits the dense boundary to ~1e-7
-at N = 200 and worse beyond, while the projected matrices only hold the m lowest.
+"Exact enough" therefore means: m >= 24 for 1e-6, m >= 48 for ~1e-8, or check by doubling m
+(the CLI uses 48 above 400 elements).
+
+The reduction is also *more accurate* than the dense solve at large N.  The assembled K (entries
+~ 12 D / l^3) loses ~ eps / (pi l)^4 of a smooth mode's energy to cancellation (1e-4 of the
+lowest eigenvalue at N = 2000), and the dense standard form carries the largest eigenvalue
+~ 720 N^4, so the dense boundary is rounding-limited (~1e-7 at N = 200, ~1e-5 at N = 2000).  Here
+the Ritz matrix Phi^T K Phi is formed from the curvatures (:func:`projected_stiffness`), which
+cancel only ~ 1 / (pi l)^2: the reduced boundary is the same to 1e-9 at N = 200, 1000 and 2000.
 
 The result is a :class:`~panelflutter.eigen.Pencil`, so sweeps, tracking, orientation angles and
 :func:`~panelflutter.flutter.flutter_boundary` work on it unchanged; eigenvectors come back
