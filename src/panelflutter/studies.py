@@ -35,6 +35,7 @@ journal is deleted once the complete dataset is written.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import itertools
 import json
@@ -64,6 +65,8 @@ RESULTS = ("lambda_cr", "omega_cr", "lambda_orientation", "kind", "mode_1", "mod
            "method", "voltage_max", "error")
 _FLOATS = ("lambda_cr", "omega_cr", "lambda_orientation", "voltage_max")
 _INTS = ("mode_1", "mode_2", "solves")
+#: Environment variables that set the BLAS threads of the local worker processes to 1.
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 #: Seconds between incremental rewrites of the dataset.
 SAVE_INTERVAL = 2.0
 
@@ -405,9 +408,30 @@ def _execute(spec: StudySpec, chunks: list[list[tuple[int, ...]]], workers: int,
 
     ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futs = [pool.submit(evaluate_points, spec, c) for c in chunks]
+        with _single_threaded_blas():  # the workers are spawned during the submissions
+            futs = [pool.submit(evaluate_points, spec, c) for c in chunks]
         for f in done(futs):
             yield f.result()
+
+
+@contextlib.contextmanager
+def _single_threaded_blas() -> Iterator[None]:
+    """Environment of the spawned workers: one BLAS thread each.
+
+    With the default (one BLAS thread per core in every worker) the workers' spinning BLAS
+    threads oversubscribe the cores; measured on 2 cores: 2 workers 0.47x as fast as 1, and
+    1.8x with this (``bench/study_workers.py``).  The parent's environment is restored after.
+    """
+    saved = {k: os.environ.get(k) for k in BLAS_THREAD_VARIABLES}
+    os.environ.update(dict.fromkeys(BLAS_THREAD_VARIABLES, "1"))
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 class Journal:
