@@ -56,11 +56,17 @@ def test_paper_writes_every_file(capsys, tmp_path):
     names = {p.name for p in out_dir.iterdir()}
     figs = {f"fig{k}.png" for k in ("3a", "3b", 4, 5, 6, 7, 8, 9, 10, 11)}
     shapes = {f"table{k}-mode-shapes.png" for k in (2, 4, 6)}
-    assert names == {"tables.json", "tables.md", "report.html"} | figs | shapes
+    assert names == {"tables.json", "tables.json.provenance.json", "tables.md",
+                     "report.html"} | figs | shapes
+    side = json.loads((out_dir / "tables.json.provenance.json").read_text())
+    assert side["command"] == "paper" and side["input"]["actuator_model"] == "joint"
     for name in figs | shapes:
         assert (out_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     tables = json.loads((out_dir / "tables.json").read_text())
     assert {"length_m", "thickness_m", "r", "median_abs_deviation"} <= tables["calibration"].keys()
+    # every qualitative finding of the paper holds for the default calibration
+    assert len(tables["findings"]) == 6
+    assert all(f["holds"] for f in tables["findings"]), tables["findings"]
     rows = tables["rows"]
     assert {"table", "layout", "elements", "A_c", "q", "lambda_paper", "lambda"} <= rows[0].keys()
     assert {r["table"] for r in rows} == {1, 3, 5, 7}
@@ -73,3 +79,14 @@ def test_paper_writes_every_file(capsys, tmp_path):
     # self-contained: every image is embedded, nothing is fetched
     assert len(re.findall(r'src="data:image/png;base64,', page)) == len(figs | shapes)
     assert not re.search(r'(src|href)="(?!data:)', page)
+
+
+def test_result_files_have_normal_permissions(tmp_path):
+    import os
+
+    from panelflutter.io import write_json
+
+    write_json(tmp_path / "x.json", {"a": 1})
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "x.json").stat().st_mode & 0o777 == 0o666 & ~umask
