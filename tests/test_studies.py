@@ -105,6 +105,8 @@ inplane = [0.0, 1.0]
     assert 3 <= done_at_kill < 24
     if out.exists():  # a dataset written before the kill is complete and readable
         assert int(_open(out)["done"].sum()) <= done_at_kill
+    # what a kill during a dataset write leaves: a temporary beside the (intact) result
+    (tmp_path / ".k.nc.x1y2z3.nc").write_bytes(b"partial")
     code2 = main(["study", str(study), "--out", str(out), "--no-progress", "--json"])
     assert code2 == 0
     ds = _open(out)
@@ -175,3 +177,16 @@ def test_example_studies(name, tmp_path):
         run = run_study(spec, tmp_path / "grid.nc")
         assert run.computed == spec.size == 60
         assert int(_open(tmp_path / "grid.nc")["done"].sum()) == 60
+
+
+def test_cli_on_a_dask_scheduler_with_progress_bar(tmp_path, capsys):
+    from distributed import LocalCluster
+
+    study = tmp_path / "d.toml"
+    study.write_text(SMALL)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        code = main(["study", str(study), "--scheduler", cluster.scheduler_address, "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0 and json.loads(out)["computed"] == 12
+    assert "12/12" in err and "pt/s" in err  # tqdm: done / total and the rate
