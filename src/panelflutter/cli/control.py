@@ -37,9 +37,9 @@ from panelflutter.piezo import moment_per_volt
               show_default=True, help="joint: a moment per joint; patch: one per piezo patch.")
 @bc_option
 @click.option("--length", type=FiniteFloat(0.0, strict=True), default=None,
-              help="Panel length l [m] [default: the calibration of the actuator model].")
+              help="Panel length l in m [default: the calibration of the actuator model].")
 @click.option("--thickness", type=FiniteFloat(0.0, strict=True), default=None,
-              help="Panel thickness t [m] [default: the calibration of the actuator model].")
+              help="Panel thickness t in m [default: the calibration of the actuator model].")
 @click.option("--lambda-max", type=FiniteFloat(0.0, strict=True), default=5000.0,
               show_default=True, help="Search limit for the boundaries.")
 @json_option
