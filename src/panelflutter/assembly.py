@@ -29,8 +29,37 @@ from panelflutter.model import BoundaryConditions, Panel
 _CONSTRAINED = {"s": (0,), "c": (0, 1), "f": ()}
 
 
+class _Scales:
+    """The scale factors shared by the dense and the sparse system (fields set by subclasses)."""
+
+    free_dofs: np.ndarray
+    length: float
+    bending_rigidity: float
+    mass_per_area: float
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of free DOFs."""
+        return len(self.free_dofs)
+
+    @property
+    def aero_scale(self) -> float:
+        """D / a^3: the factor between lambda Ka and the aerodynamic stiffness (Eq. (6))."""
+        return self.bending_rigidity / self.length**3
+
+    @property
+    def load_scale(self) -> float:
+        """D / a^2: the factor between R_x G and the in-plane load stiffness."""
+        return self.bending_rigidity / self.length**2
+
+    @property
+    def frequency_scale(self) -> float:
+        """D / (rho h a^4): omega^2 = Omega^2 * frequency_scale."""
+        return self.bending_rigidity / (self.mass_per_area * self.length**4)
+
+
 @dataclass(frozen=True, eq=False)
-class PanelSystem:
+class PanelSystem(_Scales):
     """Assembled second-order system on the free DOFs.
 
     Attributes
@@ -54,26 +83,6 @@ class PanelSystem:
     length: float = 1.0
     bending_rigidity: float = 1.0
     mass_per_area: float = 1.0
-
-    @property
-    def n_dofs(self) -> int:
-        """Number of free DOFs."""
-        return len(self.free_dofs)
-
-    @property
-    def aero_scale(self) -> float:
-        """D / a^3: the factor between lambda Ka and the aerodynamic stiffness (Eq. (6))."""
-        return self.bending_rigidity / self.length**3
-
-    @property
-    def load_scale(self) -> float:
-        """D / a^2: the factor between R_x G and the in-plane load stiffness."""
-        return self.bending_rigidity / self.length**2
-
-    @property
-    def frequency_scale(self) -> float:
-        """D / (rho h a^4): omega^2 = Omega^2 * frequency_scale."""
-        return self.bending_rigidity / (self.mass_per_area * self.length**4)
 
     @property
     def rotation_dofs(self) -> np.ndarray:
@@ -153,7 +162,7 @@ def assemble(
 
 
 @dataclass(frozen=True, eq=False)
-class SparsePanelSystem:
+class SparsePanelSystem(_Scales):
     """A :class:`PanelSystem` whose matrices are ``scipy.sparse`` CSC arrays (banded, 4 x 4
     element blocks); for large models, see :func:`panelflutter.reduced.reduced_pencil`."""
 
@@ -167,26 +176,6 @@ class SparsePanelSystem:
     length: float = 1.0
     bending_rigidity: float = 1.0
     mass_per_area: float = 1.0
-
-    @property
-    def n_dofs(self) -> int:
-        """Number of free DOFs."""
-        return len(self.free_dofs)
-
-    @property
-    def aero_scale(self) -> float:
-        """D / a^3 (see :attr:`PanelSystem.aero_scale`)."""
-        return self.bending_rigidity / self.length**3
-
-    @property
-    def load_scale(self) -> float:
-        """D / a^2 (see :attr:`PanelSystem.load_scale`)."""
-        return self.bending_rigidity / self.length**2
-
-    @property
-    def frequency_scale(self) -> float:
-        """D / (rho h a^4) (see :attr:`PanelSystem.frequency_scale`)."""
-        return self.bending_rigidity / (self.mass_per_area * self.length**4)
 
     def dense(self) -> PanelSystem:
         """The same system with dense matrices."""

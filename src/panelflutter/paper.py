@@ -38,7 +38,7 @@ from panelflutter.control import (
 from panelflutter.eigen import Pencil, Sweep, pencil, solve, sweep
 from panelflutter.elements import hermite_shape_functions
 from panelflutter.flutter import FlutterBoundary, NoInstabilityError, flutter_boundary
-from panelflutter.model import Material, Panel
+from panelflutter.model import BoundaryConditions, Material, Panel
 from panelflutter.piezo import PiezoLayer
 
 #: exact conversion factors
@@ -180,6 +180,39 @@ class RowResult:
         if self.row.lambda_paper is None or self.lambda_cr is None:
             return None
         return self.lambda_cr / self.row.lambda_paper - 1.0
+
+
+def calibration_for(actuator_model: str) -> Calibration:
+    """The calibrated defaults of an actuator model (``"joint"`` or ``"patch"``)."""
+    if actuator_model not in ("joint", "patch"):
+        raise ValueError(f"actuator_model = {actuator_model!r}: expected 'joint' or 'patch'")
+    return DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
+
+
+def paper_design(
+    n_elements: int,
+    bc: str,
+    layout: str | Sequence[int],
+    design_pressure: float,
+    q: float,
+    *,
+    r: float | None = None,
+    actuator_model: str = DEFAULT_CALIBRATION.actuator_model,
+    length: float | None = None,
+    thickness: float | None = None,
+) -> tuple[PanelSystem, LQRDesign]:
+    """The paper's SI panel (calibrated l, t, r of the actuator model unless given) and its LQR.
+
+    This is what the ``control``, ``predict`` and ``simulate`` commands design.
+    """
+    cal = calibration_for(actuator_model)
+    cal = replace(cal, length=cal.length if length is None else length,
+                  thickness=cal.thickness if thickness is None else thickness,
+                  r=cal.r if r is None else r)
+    panel = replace(cal.panel(), bc=BoundaryConditions.parse(bc))
+    system = assemble_panel(panel, n_elements)
+    act = actuator_layout(layout, n_elements, actuator_model)
+    return system, design_lqr(system, act, design_pressure, q, cal.r)
 
 
 def paper_system(calibration: Calibration, n_elements: int) -> PanelSystem:

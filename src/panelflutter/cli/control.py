@@ -7,16 +7,16 @@ import math
 import click
 
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
-from panelflutter.control import ACTUATOR_MODELS, actuator_layout, closed_loop_boundary, design_lqr
+from panelflutter.control import ACTUATOR_MODELS, closed_loop_boundary
 from panelflutter.control import mode_voltages as _mode_voltages
 from panelflutter.eigen import pencil, solve
 from panelflutter.flutter import NoInstabilityError, flutter_boundary
-from panelflutter.model import BoundaryConditions, Panel
 from panelflutter.paper import (
     DEFAULT_CALIBRATION,
-    PAPER_MATERIAL,
     PAPER_PIEZO,
     PATCH_CALIBRATION,
+    calibration_for,
+    paper_design,
 )
 from panelflutter.piezo import moment_per_volt
 
@@ -52,17 +52,13 @@ def control_command(
     The panel is the paper's (material as printed) with the calibrated l, t and r of the chosen
     actuator model unless given; q and r weigh the state in inches and the moments in lbf in/in.
     """
-    from panelflutter.assembly import assemble_panel
-
-    cal = DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
+    cal = calibration_for(actuator_model)
     r = cal.r if r is None else r
     length = cal.length if length is None else length
     thickness = cal.thickness if thickness is None else thickness
-
-    panel = Panel(length, thickness, PAPER_MATERIAL, BoundaryConditions.parse(bc))
-    system = assemble_panel(panel, elements)
-    lay = actuator_layout(layout, elements, actuator_model)
-    design = design_lqr(system, lay, a_c, q, r)
+    system, design = paper_design(elements, bc, layout, a_c, q, r=r,
+                                  actuator_model=actuator_model, length=length,
+                                  thickness=thickness)
     step = lambda_max / 1000
     try:
         unc = flutter_boundary(pencil(system), lambda_max=lambda_max, step=step).lambda_cr
@@ -93,7 +89,7 @@ def control_command(
         "max_voltage": PAPER_PIEZO.max_voltage,
         "elements": elements,
         "layout": layout,
-        "actuated_elements": list(lay.elements),
+        "actuated_elements": list(design.layout.elements),
         "ac": a_c,
         "q": q,
         "r": r,

@@ -24,12 +24,12 @@ def paper_command(out_dir: str, actuator_model: str, as_json: bool) -> None:
     from tqdm import tqdm
 
     from panelflutter.cli.run import prepare_out_dir
-    from panelflutter.paper import DEFAULT_CALIBRATION, PATCH_CALIBRATION
+    from panelflutter.paper import calibration_for
     from panelflutter.provenance import write_sidecar
     from panelflutter.report.paper_report import progress_steps, reproduce, write_reproduction
 
     prepare_out_dir(out_dir)  # an unwritable folder fails now, not after a minute of work
-    calibration = DEFAULT_CALIBRATION if actuator_model == "joint" else PATCH_CALIBRATION
+    calibration = calibration_for(actuator_model)
     bar = tqdm(total=progress_steps() + 1, desc="panelflutter paper", unit="step",
                disable=not sys.stderr.isatty(), leave=False)
 

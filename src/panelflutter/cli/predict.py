@@ -120,16 +120,8 @@ def _controlled(
     model: str | None = None,
 ) -> tuple[PanelSystem, Pencil]:
     """The paper's panel with the stiffness change of the LQR designed at A_c."""
-    from dataclasses import replace
+    from panelflutter.paper import DEFAULT_CALIBRATION, paper_design
 
-    from panelflutter.assembly import assemble_panel
-    from panelflutter.control import actuator_layout, design_lqr
-    from panelflutter.model import BoundaryConditions
-    from panelflutter.paper import DEFAULT_CALIBRATION as CAL
-
-    panel = replace(CAL.panel(), bc=BoundaryConditions.parse(bc))
-    system = assemble_panel(panel, elements)
-    spec = [int(e) for e in layout.split(",")] if layout[:1].isdigit() else layout
-    act = actuator_layout(spec, elements, model or CAL.actuator_model)
-    design = design_lqr(system, act, ac, q, CAL.r if r is None else r)
+    system, design = paper_design(elements, bc, layout, ac, q, r=r,
+                                  actuator_model=model or DEFAULT_CALIBRATION.actuator_model)
     return system, pencil(system, stiffness_change=design.stiffness_change)
