@@ -1,9 +1,12 @@
 """Batched sweeps equal the per-point path."""
 
 import numpy as np
+import pytest
 
+from panelflutter import eigen
 from panelflutter.assembly import assemble
 from panelflutter.eigen import angle_between, pencil, solve, solve_batch, sweep, track, track_loop
+from panelflutter.flutter import flutter_boundary
 
 
 def test_batched_solve_equals_per_point_solves():
@@ -24,6 +27,22 @@ def test_vectorised_tracking_equals_step_by_step_tracking():
     np.testing.assert_array_equal(a.omega2, b.omega2)
     np.testing.assert_allclose(a.vectors, b.vectors, rtol=0, atol=1e-12)
     assert np.array_equal(sol.omega2, solve_batch(p, np.linspace(300.0, 420.0, 301)).omega2)
+
+
+@pytest.mark.parametrize(("bc", "points"), [("ss", 1000), ("cc", 97), ("cf", 40), ("cs", 7)])
+def test_all_at_once_matching_equals_step_by_step_tracking(bc, points, monkeypatch):
+    # the unambiguous steps are matched all at once, the ambiguous ones (at the coalescence)
+    # by the Hungarian algorithm; the result equals the step-by-step reference
+    calls = []
+    real = eigen.linear_sum_assignment
+    monkeypatch.setattr(eigen, "linear_sum_assignment", lambda c: calls.append(1) or real(c))
+    p = pencil(assemble(6, bc))
+    sol = solve_batch(p, np.linspace(0.0, 1.3 * flutter_boundary(p).lambda_cr, points))
+    a = track(sol)
+    assert 1 <= len(calls) < points - 1
+    b = track_loop(sol)
+    np.testing.assert_array_equal(a.omega2, b.omega2)
+    np.testing.assert_allclose(a.vectors, b.vectors, rtol=0, atol=1e-12)
 
 
 def test_sweep_angle_equals_the_per_point_angle():

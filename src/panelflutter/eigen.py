@@ -213,6 +213,61 @@ class Sweep:
     inner_product: str
 
 
+def _step_costs(w: np.ndarray, overlap: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """Assignment costs of every step of :func:`track`, rows in the raw order of step k - 1.
+
+    ``m[k - 1][i]`` is the raw index at step k of the mode that is raw index i at step k - 1;
+    the cost of step k depends on the matching of step k - 1 only (through the predictor
+    2 w_{k-1} - w_{k-2}), so all steps are evaluated at once.  Shape (P - 1, n, n).
+    """
+    pred = w[:-1].copy()
+    if w.shape[0] > 2:
+        # q[i] = raw index at step k - 2 of raw index i at step k - 1 (the inverse of m[k - 2];
+        # meaningful once m is a permutation, which is checked before it is used)
+        q = np.zeros_like(m[:-1])
+        np.put_along_axis(q, m[:-1], np.arange(w.shape[1])[None, :], axis=-1)
+        pred[1:] = 2 * w[1:-1] - np.take_along_axis(w[:-2], q, axis=-1)
+    scale = np.abs(w[:-1]).max(axis=1)[:, None, None] + 1e-300
+    return (1.0 - overlap) + np.abs(pred[:, :, None] - w[1:, None, :]) / scale
+
+
+def _matchings(w: np.ndarray, overlap: np.ndarray) -> np.ndarray:
+    """The step-to-step matchings of :func:`track`, mostly solved for all steps at once.
+
+    Where every row's minimum cost is strict and the minima fall in distinct columns, they
+    are the unique optimal assignment, i.e. what the Hungarian algorithm returns.  The
+    row-minimum matchings are iterated to their fixed point (each pass fixes at least one
+    more step, a handful suffice); the first step that is ambiguous at the fixed point (a
+    coalescence) is solved by the Hungarian algorithm with rows in tracked order, exactly as
+    :func:`track_loop` does, and the steps after it are iterated again.
+    """
+    n_steps, n = overlap.shape[0], overlap.shape[1]
+    m = np.argmin((1.0 - overlap) + np.abs(w[:-1, :, None] - w[1:, None, :])
+                  / (np.abs(w[:-1]).max(axis=1)[:, None, None] + 1e-300), axis=-1)
+    perm = np.arange(n)  # tracked -> raw index at step ``done``
+    done = 0  # matchings m[:done] are final
+    while done < n_steps:
+        for _ in range(n_steps - done + 1):
+            cost = _step_costs(w, overlap, m)
+            new = np.argmin(cost, axis=-1)
+            if np.array_equal(new[done:], m[done:]):
+                break
+            m[done:] = new[done:]
+        two = np.partition(cost[done:], 1, axis=-1)
+        ok = (np.all(np.diff(np.sort(m[done:], axis=-1), axis=-1) > 0, axis=-1)
+              & np.all(two[..., 1] - two[..., 0] > 1e-9, axis=-1))
+        bad = int(np.argmin(ok)) + done if not ok.all() else n_steps
+        for k in range(done, bad):
+            perm = m[k][perm]
+        if bad == n_steps:
+            break
+        _, col = linear_sum_assignment(cost[bad][perm])
+        m[bad][perm] = col
+        perm = col
+        done = bad + 1
+    return m
+
+
 def track(sol: EigenSolution) -> EigenSolution:
     """Reorder a stack of solutions so that each column follows one mode continuously.
 
@@ -221,31 +276,26 @@ def track(sol: EigenSolution) -> EigenSolution:
     the new eigenvalue from its linear extrapolation.  Past a coalescence the complex pair is
     told apart by its eigenvectors; signs (phases) are aligned with the previous step.
 
-    The overlaps of consecutive raw solutions are computed first; the loop only permutes rows
-    of them and solves the small assignments; eigenvectors are reordered and phase-aligned at
-    once (a cumulative product of phases).  Equal (to rounding) to the step-by-step
-    :func:`track_loop`.
+    The overlaps of consecutive raw solutions are computed first (one stacked product).  When
+    every step's assignment is unambiguous (each row's minimum cost in its own column, which
+    is then the optimum) all steps are matched at once (:func:`_matchings`); otherwise
+    a loop permutes rows of the overlaps and solves the small assignments.  Eigenvectors are
+    reordered and phase-aligned at once (a cumulative product of phases).  Equal (to
+    rounding) to the step-by-step :func:`track_loop`.
     """
     w, v = sol.omega2, sol.vectors
     p = w.shape[0]
     if p == 1:
         return EigenSolution(w.copy(), v.copy())
-    # raw overlaps of consecutive solutions, (P-1, n, n), one small product per step (numpy's
-    # stacked complex matmul and threaded BLAS are both slower here for small n)
-    vc = np.conj(v)
-    gram = np.stack([np.einsum("ij,ik->jk", vc[k], v[k + 1]) for k in range(p - 1)])
+    # raw overlaps of consecutive solutions, (P-1, n, n)
+    gram = np.matmul(np.conj(v[:-1]).transpose(0, 2, 1), v[1:])
     overlap = np.abs(gram)
+    m = _matchings(w, overlap)
     perm = np.empty(w.shape, dtype=np.intp)
     perm[0] = np.arange(w.shape[1])
-    wt = np.empty_like(w)
-    wt[0] = w[0]
     for k in range(1, p):
-        pred = wt[k - 1] if k == 1 else 2 * wt[k - 1] - wt[k - 2]
-        scale = np.abs(wt[k - 1]).max() + 1e-300
-        dist = np.abs(pred[:, None] - w[k][None, :]) / scale
-        _, col = linear_sum_assignment((1.0 - overlap[k - 1][perm[k - 1]]) + dist)
-        perm[k] = col
-        wt[k] = w[k, col]
+        perm[k] = m[k - 1][perm[k - 1]]
+    wt = np.take_along_axis(w, perm, axis=-1)
     vt = np.take_along_axis(v, perm[:, None, :], axis=-1)
     # phase of tracked mode j between steps k-1 and k, accumulated from the first step
     c = gram[np.arange(p - 1)[:, None], perm[:-1], perm[1:]]
