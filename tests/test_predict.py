@@ -174,23 +174,23 @@ def test_sensor_spec_validation(spec):
         sensor_positions(assemble(4), spec)
 
 
-def test_paper_table1_controlled_rows():
-    # the controlled rows of the paper's Table 1 (control.design_lqr on the calibrated panel),
-    # data up to 70 %, law "auto" on the upper half: the target is 1 %; measured with the
-    # joint calibration all 7 rows meet it (max 0.37 %; with the earlier patch calibration 6 of
-    # 7, the seventh at -1.2 %: the bounds below hold for both; README, "Lead time")
+def test_paper_controlled_rows_tables_1_3_5():
+    # the target: the controlled rows of the paper's Tables 1, 3 and 5
+    # (control.design_lqr on the calibrated panel), data up to 70 %, law "auto" on the upper
+    # half, within 1 %.  T5 A_c = 300, q = 1e-2 has its modes orthogonal (theta = 90 deg) inside
+    # the data: the fold must be fitted with the pole among the data (README, "Lead time")
     from panelflutter import paper
 
     cal = paper.DEFAULT_CALIBRATION
     system = paper.paper_system(cal, 4)
-    errors = []
+    errors = {}
     for row in paper.PAPER_ROWS:
-        if row.table != 1 or row.layout == "uncontrolled":
+        if row.table not in (1, 3, 5) or row.layout == "uncontrolled":
             continue
         p = pencil(system, stiffness_change=paper.design_for(row, cal, system).stiffness_change)
         b = flutter_boundary(p, lambda_max=1500.0, step=20.0, orientation=False)
         data = sample(p, data_lambdas(0.7 * b.lambda_cr, 12, start=0.5), modes=b.mode_pair)
-        errors.append(abs(predict_angle(data, law="auto").lambda_cr / b.lambda_cr - 1))
-    assert len(errors) == 7
-    assert max(errors) < 0.015
-    assert sum(e < 0.01 for e in errors) >= 6
+        key = (row.table, row.design_pressure, row.q)
+        errors[key] = abs(predict_angle(data, law="auto").lambda_cr / b.lambda_cr - 1)
+    assert len(errors) == 18
+    assert max(errors.values()) < 0.01, {k: v for k, v in errors.items() if v >= 0.01}

@@ -39,6 +39,11 @@ lambda_cr / lambda_top, are
 * ``"auto"``: ``"even"``, ``"two-mode"`` or ``"two-mode+"``, whichever has the smallest
   corrected AIC.
 
+The pole x0 lies below the data unless the angle rises to a maximum first (the modes orthogonal
+at a lambda_0 inside the data, e.g. Table 5 A_c = 300, q = 1e-2): x0 is then fitted among the
+data, on either side of the largest angle (see :func:`predict_angle`).  Bounding it below the
+data there pinned it at the first point and cost +7.4 % from data up to 70 %.
+
 The slowly varying factors are written exp(b0 + b1 x) (b1 bounded): a polynomial factor could
 vanish and plant a spurious boundary, an unbounded exponential could mimic the root.
 
@@ -288,8 +293,15 @@ def _interval(
     return value - half, value + half
 
 
-def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
-    """Least-squares fit of ``law`` (residuals in theta); the best of a few starts, or None."""
+def _fit_law(
+    law: str, x: np.ndarray, theta: np.ndarray, pole: tuple[float, float, float] | None = None
+) -> Any:
+    """Least-squares fit of ``law`` (residuals in theta); the best of a few starts, or None.
+
+    ``pole`` = (low, high, start) bounds the pole x0 of the laws with a free pole and adds a
+    start; by default x0 lies below the data, in [-1, x[0]).  A fold of the angle at 90 deg
+    puts it among the data.
+    """
     if law in ("even", "odd") and x[0] == 0:
         x, theta = x[1:], theta[1:]  # the pole of the law: theta = 90 deg there by construction
 
@@ -300,19 +312,23 @@ def _fit_law(law: str, x: np.ndarray, theta: np.ndarray) -> Any:
     # the root and r runs away; the pole stays below the data
     four = law in ("general", "two-mode", "two-mode+")
     below = x[0] * (1 - 1e-9)
+    p_lo, p_hi = (-1.0, below) if pole is None else pole[:2]
+    # the second root x2 of Delta lies below the data (Delta > 0 on them)
     if law == "two-mode":
-        lo, hi = [1.0, -np.inf, -50.0, -1.0], [R_MAX, np.inf, below, below]
+        lo, hi = [1.0, -np.inf, -50.0, p_lo], [R_MAX, np.inf, below, p_hi]
     elif law == "two-mode+":
-        lo, hi = [1.0, -np.inf, -50.0, -1.0, -MAX_SLOPE], [R_MAX, np.inf, below, below, MAX_SLOPE]
+        lo = [1.0, -np.inf, -50.0, p_lo, -MAX_SLOPE]
+        hi = [R_MAX, np.inf, below, p_hi, MAX_SLOPE]
     else:
-        lo = [1.0, -np.inf, -MAX_SLOPE] + ([-1.0] if four else [])
-        hi = [R_MAX, np.inf, MAX_SLOPE] + ([x[0] * (1 - 1e-9)] if four else [])
+        lo = [1.0, -np.inf, -MAX_SLOPE] + ([p_lo] if four else [])
+        hi = [R_MAX, np.inf, MAX_SLOPE] + ([p_hi] if four else [])
+    pole_starts = (0.0, 0.5 * x[0]) + (() if pole is None else (pole[2],))
     best = None
     for r0 in (1.1, 1.3, 1.6, 2.2):
         b1 = -r0 if law.startswith("two-mode") else 0.0
         extra = [0.0] if law == "two-mode+" else []
         starts = [[r0, 0.0, b1]] if not four else [
-            [r0, 0.0, b1, x0, *extra] for x0 in (0.0, 0.5 * x[0]) if x0 < hi[3]]
+            [r0, 0.0, b1, x0, *extra] for x0 in pole_starts if lo[3] <= x0 < hi[3]]
         for q0 in starts:
             try:
                 res = least_squares(residual, np.array(q0, dtype=float), bounds=(lo, hi))
@@ -342,9 +358,12 @@ def predict_angle(
     """Predict lambda_cr from the eigenvector angle by fitting the two-mode law (*) above.
 
     If the angle first rises (a controlled panel whose modes become orthogonal, theta = 90 deg,
-    at some lambda_0 > 0; the folded angle then falls), only the data from its maximum on are
-    used.  ``law="auto"`` fits the :data:`AUTO_LAWS` and keeps the one with the smallest corrected
-    Akaike information criterion.
+    at some lambda_0 > 0; the folded angle then falls), the pole x0 of the free-pole laws may lie
+    among the data, up to the point after the largest angle (the law's |L| folds as the data
+    do).  If the rise exceeds 5 deg, only the data from the point before the maximum on are used,
+    with the pole between that point and the one after the maximum, and ``law="auto"`` drops the
+    ``"even"`` law (its pole is at lambda = 0, it cannot fold).  ``law="auto"`` fits the
+    :data:`AUTO_LAWS` and keeps the one with the smallest corrected Akaike information criterion.
 
     Raises
     ------
@@ -360,10 +379,21 @@ def predict_angle(
     x = data.lambdas / top
     theta = data.angles()
     k = int(np.argmax(theta))
-    if theta[k] - theta[0] > _FOLD_RISE and x.size - k >= n_par + 1:
-        x, theta = x[k:], theta[k:]
-    fits = [(name, _fit_law(name, x, theta))
-            for name in (AUTO_LAWS if law == "auto" else (law,))
+    pole, folded = None, False
+    if k > 0:
+        # the angle rises first: the pole x0 (theta = 90 deg, the modes orthogonal) can lie
+        # among the data, before the neighbour above the largest angle; the law's |L| folds too
+        top_pole = float(x[min(k + 1, x.size - 1)]) * (1 - 1e-9)
+        pole = (-1.0, top_pole, float(x[k]))
+        folded = bool(theta[k] - theta[0] > _FOLD_RISE)
+        if folded and x.size - k >= n_par + 1:
+            # a marked fold: keep the data from the neighbour below the maximum on
+            x, theta = x[k - 1 :], theta[k - 1 :]
+            pole = (float(x[0]), top_pole, pole[2])
+    # "auto" drops the laws with the pole at x = 0 when the data show the fold at 90 deg
+    candidates = [name for name in AUTO_LAWS if not (folded and name == "even")]
+    fits = [(name, _fit_law(name, x, theta, pole))
+            for name in (candidates if law == "auto" else [law])
             if law != "auto" or x.size > {"even": 3, "two-mode+": 5}.get(name, 4) + 1]
     fits = [(name, res) for name, res in fits if res is not None]
     if not fits:
