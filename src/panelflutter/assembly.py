@@ -135,30 +135,10 @@ def assemble(
     >>> assemble(4, "ss").n_dofs
     8
     """
-    integer = isinstance(n_elements, int | np.integer) and not isinstance(n_elements, bool)
-    if not integer or n_elements < 1:
-        raise ValueError(f"n_elements = {n_elements!r}: expected an integer >= 1")
-    bcs = bc if isinstance(bc, BoundaryConditions) else BoundaryConditions.parse(bc)
-    n = int(n_elements)
-    le = length / n
-    ke = beam_element_stiffness(le, bending_rigidity)
-    me = beam_element_mass(le, mass_per_area)
-    ae = beam_element_aerodynamic(le)
-    ge = beam_element_geometric(le)
-    ndof = 2 * (n + 1)
-    mats = [np.zeros((ndof, ndof)) for _ in range(4)]
-    for e in range(n):
-        idx = np.arange(2 * e, 2 * e + 4)
-        for glob, loc in zip(mats, (me, ke, ae, ge), strict=True):
-            glob[np.ix_(idx, idx)] += loc
-    fixed = [d for d in _CONSTRAINED[bcs.leading]] + [2 * n + d for d in _CONSTRAINED[bcs.trailing]]
-    free = np.setdiff1d(np.arange(ndof), fixed)
-    if free.size < 2:
-        raise ValueError(
-            f"n_elements = {n}: a {bcs.code} panel needs more elements to have two free DOFs"
-        )
-    m, k, a, g = (x[np.ix_(free, free)] for x in mats)
-    return PanelSystem(m, k, a, g, free, n, bcs, length, bending_rigidity, mass_per_area)
+    return assemble_sparse(
+        n_elements, bc, length=length, bending_rigidity=bending_rigidity,
+        mass_per_area=mass_per_area,
+    ).dense()
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,13 +172,13 @@ def assemble_sparse(
     bending_rigidity: float = 1.0,
     mass_per_area: float = 1.0,
 ) -> SparsePanelSystem:
-    """:func:`assemble` into sparse matrices, vectorised (no Python loop over elements).
+    """Assemble into sparse matrices, vectorised (no Python loop over elements); :func:`assemble`
+    is its dense view.
 
     Examples
     --------
-    >>> s = assemble_sparse(4, "cc")
-    >>> bool(abs(s.dense().stiffness - assemble(4, "cc").stiffness).max() < 1e-12)
-    True
+    >>> assemble_sparse(4, "cc").stiffness.shape
+    (6, 6)
     """
     integer = isinstance(n_elements, int | np.integer) and not isinstance(n_elements, bool)
     if not integer or n_elements < 1:
