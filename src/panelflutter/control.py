@@ -34,16 +34,18 @@ assembly in inch-lbf units).  ``weight_units="system"`` applies q and r to the s
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import scipy.linalg as sla
 
 from panelflutter.assembly import PanelSystem
-from panelflutter.flutter import COMPLEX_RTOL
-from panelflutter.piezo import PiezoLayer, max_amplitude, voltages
+from panelflutter.eigen import Pencil, solve
+from panelflutter.flutter import COMPLEX_RTOL, FlutterBoundary
+from panelflutter.piezo import PiezoLayer, max_amplitude, moment_per_volt, voltages
 
 ACTUATOR_MODELS = ("joint", "patch")
 LAYOUTS = ("all", "interior", "ends")
@@ -690,3 +692,29 @@ def mode_voltages(
     u = control_moments(design, phi)
     v = voltages(u, layer, panel_thickness)
     return ModeVoltages(phi, u, v, max_amplitude(v, layer))
+
+
+def flutter_mode_voltages(
+    system: PanelSystem, design: LQRDesign, p: Pencil, boundary: FlutterBoundary | None,
+    layer: PiezoLayer, panel_thickness: float,
+) -> ModeVoltages:
+    """:func:`mode_voltages` of the controlled flutter mode, at the boundary of ``p``.
+
+    With no boundary (stable up to the search limit) the lowest mode at A_c is used.
+    """
+    lam, mode = ((boundary.lambda_cr, boundary.mode_pair[0]) if boundary is not None
+                 else (max(design.design_pressure, 0.0), 1))
+    return mode_voltages(system, design, solve(p, lam).vectors[:, mode - 1], layer,
+                         panel_thickness)
+
+
+def voltage_fields(mv: ModeVoltages, layer: PiezoLayer, panel_thickness: float) -> dict[str, Any]:
+    """The voltage entries of the ``control`` command's JSON (and of ``run``'s control section)."""
+    return {
+        "voltages_per_unit_amplitude": [abs(complex(v)) for v in mv.voltages],
+        "max_amplitude_within_limits": mv.max_amplitude if math.isfinite(mv.max_amplitude)
+        else None,
+        "amplitude_unit": "m (peak deflection of the controlled flutter mode)",
+        "moment_per_volt": moment_per_volt(layer, panel_thickness),
+        "max_voltage": layer.max_voltage,
+    }

@@ -23,15 +23,20 @@ from panelflutter.config import (
     SimulateSpec,
     SweepSpec,
 )
-from panelflutter.control import LQRDesign, closed_loop_boundary, design_lqr, mode_voltages
-from panelflutter.eigen import Pencil, pencil, solve, sweep
+from panelflutter.control import (
+    LQRDesign,
+    closed_loop_boundary,
+    design_lqr,
+    flutter_mode_voltages,
+    voltage_fields,
+)
+from panelflutter.eigen import Pencil, pencil, sweep
 from panelflutter.flutter import (
     FlutterBoundary,
     NoInstabilityError,
     damped_flutter_boundary,
     flutter_boundary,
 )
-from panelflutter.piezo import moment_per_volt
 
 
 def run_case(case: Case) -> dict[str, dict[str, Any]]:
@@ -162,18 +167,8 @@ def _voltages(case: Case, system: PanelSystem, design: LQRDesign, p: Pencil,
     """
     layer = case.piezo.to_layer()  # type: ignore[union-attr]
     thickness = case.panel.to_panel().thickness
-    lam, mode = (b.lambda_cr, b.mode_pair[0]) if b is not None else (
-        max(design.design_pressure, 0.0), 1)
-    shape = solve(p, lam).vectors[:, mode - 1]
-    mv = mode_voltages(system, design, shape, layer, thickness)
-    return {
-        "voltages_per_unit_amplitude": [abs(complex(v)) for v in mv.voltages],
-        "max_amplitude_within_limits": mv.max_amplitude if math.isfinite(mv.max_amplitude)
-        else None,
-        "amplitude_unit": "m (peak deflection of the controlled flutter mode)",
-        "moment_per_volt": moment_per_volt(layer, thickness),
-        "max_voltage": layer.max_voltage,
-    }
+    mv = flutter_mode_voltages(system, design, p, b, layer, thickness)
+    return voltage_fields(mv, layer, thickness)
 
 
 def _boundary_or_none(p: Pencil, lambda_max: float, step: float) -> FlutterBoundary | None:

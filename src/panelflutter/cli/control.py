@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-import math
-
 import click
 
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
-from panelflutter.control import ACTUATOR_MODELS, closed_loop_boundary
-from panelflutter.control import mode_voltages as _mode_voltages
-from panelflutter.eigen import pencil, solve
-from panelflutter.flutter import NoInstabilityError, flutter_boundary
+from panelflutter.control import (
+    ACTUATOR_MODELS,
+    closed_loop_boundary,
+    flutter_mode_voltages,
+    voltage_fields,
+)
+from panelflutter.eigen import pencil
+from panelflutter.flutter import FlutterBoundary, NoInstabilityError, flutter_boundary
 from panelflutter.paper import (
     DEFAULT_CALIBRATION,
     PAPER_PIEZO,
@@ -18,7 +20,6 @@ from panelflutter.paper import (
     calibration_for,
     paper_design,
 )
-from panelflutter.piezo import moment_per_volt
 
 
 @click.command("control")
@@ -65,15 +66,14 @@ def control_command(
     except NoInstabilityError:
         unc = None
     p = pencil(system, stiffness_change=design.stiffness_change)
+    b: FlutterBoundary | None
     try:
         b = flutter_boundary(p, lambda_max=lambda_max, step=step)
-        lam_cr, lam_or, mode = b.lambda_cr, b.lambda_orientation, b.mode_pair[0]
-        kind: str = b.kind
+        lam_cr, lam_or, kind = b.lambda_cr, b.lambda_orientation, str(b.kind)
     except NoInstabilityError:
-        lam_cr, kind, lam_or, mode = None, "stable", None, 1
+        b, lam_cr, kind, lam_or = None, None, "stable", None
     full = closed_loop_boundary(system, design, lambda_max=lambda_max, step=2 * step)
-    shape = solve(p, lam_cr if lam_cr is not None else max(a_c, 0.0)).vectors[:, mode - 1]
-    mv = _mode_voltages(system, design, shape, PAPER_PIEZO, thickness)
+    mv = flutter_mode_voltages(system, design, p, b, PAPER_PIEZO, thickness)
     out = {
         "lambda_cr": lam_cr,
         "kind": kind,
@@ -81,12 +81,7 @@ def control_command(
         "lambda_cr_full": full.lambda_cr,
         "lambda_lower_full": full.lambda_lower,
         "lambda_cr_uncontrolled": unc,
-        "voltages_per_unit_amplitude": [abs(complex(v)) for v in mv.voltages],
-        "max_amplitude_within_limits": mv.max_amplitude if math.isfinite(mv.max_amplitude)
-        else None,
-        "amplitude_unit": "m (peak deflection of the controlled flutter mode)",
-        "moment_per_volt": moment_per_volt(PAPER_PIEZO, thickness),
-        "max_voltage": PAPER_PIEZO.max_voltage,
+        **voltage_fields(mv, PAPER_PIEZO, thickness),
         "elements": elements,
         "layout": layout,
         "actuated_elements": list(design.layout.elements),
