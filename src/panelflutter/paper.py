@@ -197,14 +197,16 @@ def paper_design(
     q: float,
     *,
     r: float | None = None,
-    actuator_model: str = DEFAULT_CALIBRATION.actuator_model,
+    actuator_model: str | None = None,
     length: float | None = None,
     thickness: float | None = None,
 ) -> tuple[PanelSystem, LQRDesign]:
     """The paper's SI panel (calibrated l, t, r of the actuator model unless given) and its LQR.
 
-    This is what the ``control``, ``predict`` and ``simulate`` commands design.
+    This is what the ``control``, ``predict`` and ``simulate`` commands design; the actuator
+    model defaults to that of :data:`DEFAULT_CALIBRATION`.
     """
+    actuator_model = actuator_model or DEFAULT_CALIBRATION.actuator_model
     cal = calibration_for(actuator_model)
     cal = replace(cal, length=cal.length if length is None else length,
                   thickness=cal.thickness if thickness is None else thickness,

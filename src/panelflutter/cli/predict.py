@@ -10,9 +10,9 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from panelflutter.assembly import PanelSystem, assemble
+from panelflutter.assembly import assemble
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
-from panelflutter.eigen import Pencil, pencil
+from panelflutter.eigen import pencil
 from panelflutter.flutter import flutter_boundary
 from panelflutter.predict import LAWS, METHODS, data_lambdas, measure, predict, sample
 
@@ -63,10 +63,13 @@ def predict_command(
         raise click.BadParameter(f"{upto!r}: expected a fraction < 1", param_hint="--upto")
     controlled = (layout, ac, q_weight) != (None, None, None)
     if controlled:
-        if None in (layout, ac, q_weight):
+        if layout is None or ac is None or q_weight is None:
             raise click.UsageError("control needs all of --layout, --ac and --q")
-        system, p = _controlled(elements, bc, str(layout), float(ac), float(q_weight),  # type: ignore[arg-type]
-                                r_weight, actuator_model)
+        from panelflutter.paper import paper_design  # heavy: only when control is asked for
+
+        system, design = paper_design(elements, bc, layout, ac, q_weight, r=r_weight,
+                                      actuator_model=actuator_model)
+        p = pencil(system, stiffness_change=design.stiffness_change)
     else:
         system = assemble(elements, bc)
         p = pencil(system)
@@ -114,14 +117,3 @@ def predict_command(
             f"lead time {pred.lead_time:.4g} from data up to {pred.lambda_top:.6g}"
         )
 
-
-def _controlled(
-    elements: int, bc: str, layout: str, ac: float, q: float, r: float | None = None,
-    model: str | None = None,
-) -> tuple[PanelSystem, Pencil]:
-    """The paper's panel with the stiffness change of the LQR designed at A_c."""
-    from panelflutter.paper import DEFAULT_CALIBRATION, paper_design
-
-    system, design = paper_design(elements, bc, layout, ac, q, r=r,
-                                  actuator_model=model or DEFAULT_CALIBRATION.actuator_model)
-    return system, pencil(system, stiffness_change=design.stiffness_change)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from panelflutter.assembly import PanelSystem, assemble
+from panelflutter.assembly import assemble
 from panelflutter.cli.options import FiniteFloat, bc_option, echo_json, elements_option, json_option
 from panelflutter.io import write_npz
 from panelflutter.provenance import write_sidecar
@@ -63,10 +63,13 @@ def simulate_command(
     fb = None
     unit = "tau"
     if (layout, ac, q_weight) != (None, None, None):
-        if None in (layout, ac, q_weight):
+        if layout is None or ac is None or q_weight is None:
             raise click.UsageError("control needs all of --layout, --ac and --q")
-        system, fb = _controlled(elements, bc, str(layout), float(ac), float(q_weight),  # type: ignore[arg-type]
-                                 r_weight, actuator_model)
+        from panelflutter.paper import paper_design  # heavy: only when control is asked for
+
+        system, design = paper_design(elements, bc, layout, ac, q_weight, r=r_weight,
+                                      actuator_model=actuator_model)
+        fb = Feedback(design.input_matrix, design.gain)
         if stiffness_only:
             fb = fb.stiffness_only()
         duration = duration / float(np.sqrt(system.frequency_scale))
@@ -106,14 +109,3 @@ def simulate_command(
         click.echo(f"growth rate measured {rate}, eigenvalues {predicted:.6g} per {unit} "
                    f"at lambda = {lam_end:.6g}")
 
-
-def _controlled(
-    elements: int, bc: str, layout: str, ac: float, q: float, r: float | None = None,
-    model: str | None = None,
-) -> tuple[PanelSystem, Feedback]:
-    """The paper's SI panel and the full LQR feedback designed at A_c."""
-    from panelflutter.paper import DEFAULT_CALIBRATION, paper_design
-
-    system, design = paper_design(elements, bc, layout, ac, q, r=r,
-                                  actuator_model=model or DEFAULT_CALIBRATION.actuator_model)
-    return system, Feedback(design.input_matrix, design.gain)
